@@ -196,6 +196,23 @@ def test_png_count_is_fixed_whatever_the_number_of_observers(runs, tmp_path):
     assert sorted(p.name for p in (tmp_path / "all").glob("*.png")) == sorted(p.name for p in files)
 
 
+def test_figures_drawn_in_two_processes_equal_those_drawn_in_one(runs, tmp_path, monkeypatch):
+    """draw_run splits the figures between this process and a forked one: the same files, byte for byte, as
+    drawing them all here (ROTORNOISE_SERIAL_WRITERS=1)."""
+    split = plot_run(runs[8].run, tmp_path / "split")
+    monkeypatch.setenv("ROTORNOISE_SERIAL_WRITERS", "1")
+    serial = plot_run(runs[8].run, tmp_path / "serial")
+    assert [p.name for p in split] == [p.name for p in serial] and len(split) == 6
+    for a, b in zip(split, serial):
+        assert a.read_bytes() == b.read_bytes(), a.name
+
+
+def test_frequency_tick_labels_are_plain_text():
+    """Log-axis frequency labels without mathtext: 20, 100, 1k, 2.5k, 10k (Hz)."""
+    assert [plots.frequency_label(v) for v in (20.0, 100.0, 1000.0, 2500.0, 1e4)] == ["20", "100", "1k", "2.5k",
+                                                                                    "10k"]
+
+
 def test_representative_observers():
     """The loudest observer and a spread (first, last), at most three, never repeated."""
     assert plots.representative_observers(np.array([1.0, 5.0, 2.0, 3.0, 0.0]), 5) == [0, 1, 4]

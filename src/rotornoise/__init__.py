@@ -15,12 +15,8 @@ Names are loaded on first use, so ``import rotornoise`` stays fast.
 """
 
 from importlib import import_module
-from importlib.metadata import PackageNotFoundError, version
 
-try:
-    __version__ = version("rotornoise")
-except PackageNotFoundError:  # running from a source tree without installation
-    __version__ = "0.1.0"
+__version__ = "0.1.0"  # the one place of the version: pyproject.toml reads it (importlib.metadata costs 55 ms)
 
 _LAZY = {
     "load_case": "rotornoise.case.model",

@@ -236,14 +236,33 @@ def _band_msp(spectrum: Spectrum, bands: Bands) -> np.ndarray:
     return np.where(result.covered[None, :], result.msp, np.nan)
 
 
-def predict(case: RotorCase, progress: bool = False) -> RunResult:
-    """Loads and noise of ``case`` (nothing is written; see :func:`write_results`)."""
+class _NoBar:
+    """What :func:`predict` calls on a progress bar, doing nothing (tqdm.auto costs 25 ms to import)."""
+
+    def set_postfix_str(self, text):
+        pass
+
+    def update(self, n=1):
+        pass
+
+    def close(self):
+        pass
+
+
+def _progress_bar(progress: bool, **options):
+    if not progress:
+        return _NoBar()
     from tqdm.auto import tqdm
 
+    return tqdm(**options)
+
+
+def predict(case: RotorCase, progress: bool = False) -> RunResult:
+    """Loads and noise of ``case`` (nothing is written; see :func:`write_results`)."""
     ac = case.acoustics
     timings = {}
     steps = ["polars + loads"] + (["tonal (F1A)"] if ac.tonal else []) + (["broadband (BPM)"] if ac.broadband else [])
-    bar = tqdm(total=len(steps), disable=not progress, desc=case.name, unit="step", leave=False)
+    bar = _progress_bar(progress, total=len(steps), desc=case.name, unit="step", leave=False)
 
     def stage(name):
         bar.set_postfix_str(name)

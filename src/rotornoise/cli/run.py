@@ -107,12 +107,16 @@ def _run_map(case, out: Path, args, progress: bool) -> int:
 
 def run(args) -> int:
     """Run the case and write every file of its output contract."""
-    from rotornoise.case import load_case
-    from rotornoise.case.input_keys import naming_inputs
+    from rotornoise.outputs.forked import standing_by
 
-    case = load_case(args.case)
-    with naming_inputs(case.raw, case.path):  # model errors of maps and flights name their case keys
-        return _run_case(case, args)
+    # the figures' process is forked now, before any thread starts: it imports matplotlib during the run
+    with standing_by("rotornoise.outputs.run_plots", enabled=not args.no_plots and not wants_map(args)):
+        from rotornoise.case import load_case
+        from rotornoise.case.input_keys import naming_inputs
+
+        case = load_case(args.case)
+        with naming_inputs(case.raw, case.path):  # model errors of maps and flights name their case keys
+            return _run_case(case, args)
 
 
 def _run_case(case, args) -> int:

@@ -36,7 +36,6 @@ from collections.abc import Callable
 from dataclasses import dataclass
 
 import numpy as np
-from scipy.integrate import solve_ivp
 
 from rotornoise.constants import G0
 from rotornoise.errors import InputError, ModelError
@@ -391,6 +390,8 @@ def simulate(
             raise ModelError("the integration produced non-finite states (force callback or time step)",
                              inputs={"time_step": "lower it"})
         return Trajectory(times=times, states=states)
+
+    from scipy.integrate import solve_ivp  # imported when a vehicle flies (29 ms)
 
     result = solve_ivp(lambda t, y: rhs(t, y), (t_start, float(times[-1])), y0, method=method, t_eval=times,
                        rtol=rtol, atol=atol)

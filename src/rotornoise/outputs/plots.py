@@ -40,6 +40,8 @@ __all__ = [
     "plot_third_octave",
     "plot_directivity",
     "save_figure",
+    "frequency_label",
+    "warm_up",
 ]
 
 
@@ -144,6 +146,17 @@ def save_figure(ax, path: str | Path) -> Path:
     return path
 
 
+def warm_up() -> None:
+    """Import matplotlib and draw a small throwaway figure (font loading, text layout and PNG encoder set-up, about
+    0.1 s once per process), so the figures that follow cost only their own drawing."""
+    import io
+
+    fig, ax = new_figure(figsize=(2.0, 1.5))
+    plot_narrowband(np.array([50.0, 100.0, 2000.0]), {"a": np.array([10.0, 20.0, 30.0])}, ax=ax, title="warm-up")
+    fig.savefig(io.BytesIO(), dpi=20, format="png", pil_kwargs={"compress_level": PNG_COMPRESSION})
+    pyplot().close(fig)
+
+
 def plot_spanwise_loading(r, Np, Tp, *, r_tip=None, reference=None, ax=None):
     """Normal and tangential load per unit span [N/m] against r [m] (or r/R when ``r_tip`` [m] is given).
 
@@ -174,7 +187,7 @@ def plot_pressure_history(time, curves: dict, *, ax=None, title="", remove_mean:
     ax.set_xlabel("observer time [ms]")
     ax.ticklabel_format(axis="y", style="sci", scilimits=(-2, 3))  # short tick labels: the fixed margins keep the
     ax.set_ylabel("acoustic pressure p' [Pa]" + (" (mean removed)" if remove_mean else ""))  # y label in view
-    ax.set_title(title)
+    _title(ax, title)
     ax.grid(True, alpha=0.3)
     ax.legend(fontsize="small")
     return ax
@@ -184,12 +197,25 @@ LOG_MINOR_SUBS = (2.0, 5.0)  # minor ticks and grid lines per decade of a freque
 # make a third of a spectrum figure's drawing time (each tick is a set of artists)
 
 
+def frequency_label(value: float, _position=None) -> str:
+    """A frequency tick label [Hz] in plain text: 20, 100, 1k, 2.5k, 10k (no mathtext to lay out)."""
+    if value >= 1000.0:
+        return f"{value / 1000.0:g}k"
+    return f"{value:g}"
+
+
 def _log_frequency_axis(ax):
-    from matplotlib.ticker import LogLocator, NullFormatter
+    from matplotlib.ticker import FuncFormatter, LogLocator, NullFormatter
 
     ax.set_xscale("log")
+    ax.xaxis.set_major_formatter(FuncFormatter(frequency_label))
     ax.xaxis.set_minor_locator(LogLocator(base=10.0, subs=LOG_MINOR_SUBS))
     ax.xaxis.set_minor_formatter(NullFormatter())
+
+
+def _title(ax, title: str) -> None:
+    """The title at a fixed height (matplotlib otherwise measures every tick label to place it)."""
+    ax.set_title(title, y=1.0)
 
 
 def _limit_levels(ax, curves):
@@ -237,8 +263,9 @@ def plot_narrowband(frequency, curves: dict, *, ax=None, title="", f_max=None, s
     if bin_width is None and frequency.size > 1:
         bin_width = float(np.median(np.diff(frequency)))
     ax.set_xlabel("frequency [Hz]")
-    ax.set_ylabel("SPL per $\\Delta f$ bin [dB re 20 uPa]" + (f", $\\Delta f$ = {bin_width:.3g} Hz" if bin_width else ""))
-    ax.set_title(title)
+    ax.set_ylabel("SPL per \N{GREEK CAPITAL LETTER DELTA}f bin [dB re 20 uPa]"
+                  + (f", \N{GREEK CAPITAL LETTER DELTA}f = {bin_width:.3g} Hz" if bin_width else ""))
+    _title(ax, title)
     ax.grid(True, which="both", alpha=0.3)
     ax.legend(fontsize="small")
     return ax
@@ -261,7 +288,7 @@ def plot_third_octave(centers, curves: dict, *, ax=None, title="", style=None, e
     _limit_levels(ax, curves)
     ax.set_xlabel("frequency [Hz] (1/3-octave band edges)")
     ax.set_ylabel("band SPL [dB re 20 uPa]")
-    ax.set_title(title)
+    _title(ax, title)
     ax.grid(True, which="both", alpha=0.3)
     ax.legend(fontsize="small")
     return ax

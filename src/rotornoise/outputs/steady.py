@@ -36,7 +36,8 @@ def write_results(result, out: str | Path, plots: bool = True, progress: bool = 
     """Write the output contract (docs/outputs.md) for ``result`` into folder ``out``; returns the files.
 
     ``plots``: the PNG figures (``plots/``, a fixed small set; ``per_observer_plots`` adds one figure per
-    observer), drawn in a forked process while the other files are written (:mod:`rotornoise.outputs.forked`);
+    observer), drawn in forked processes while the other files are written (:mod:`rotornoise.outputs.forked`;
+    a process forked by ``rotornoise run`` before the run has matplotlib imported already);
     ``report``: the self-contained ``report.html``.
     """
     from rotornoise.outputs import contract
@@ -45,9 +46,9 @@ def write_results(result, out: str | Path, plots: bool = True, progress: bool = 
     plotting = None
     if plots and result.case.output.plots:
         from rotornoise.outputs.forked import start
-        from rotornoise.outputs.run_plots import plot_run
+        from rotornoise.outputs.run_plots import draw_run, run_figures
 
-        plotting = start(plot_run, result, out / "plots", per_observer=per_observer_plots)  # on the other core
+        plotting = start(draw_run, run_figures(result, per_observer_plots), out / "plots")  # on the other cores
     try:
         files = _write_files(result, out, contract, report)
     except BaseException:

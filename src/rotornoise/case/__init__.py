@@ -12,7 +12,6 @@ from rotornoise.case.rotor_case import (
     RotorSettings,
 )
 from rotornoise.case.tables import CaseTable, read_toml
-from rotornoise.case.vehicle_case import VehicleCase
 
 __all__ = [
     "Case",
@@ -28,3 +27,11 @@ __all__ = [
     "CaseTable",
     "read_toml",
 ]
+
+
+def __getattr__(name):
+    if name == "VehicleCase":  # loaded on first use: a rotor case needs none of the vehicle modules
+        from rotornoise.case.vehicle_case import VehicleCase
+
+        return VehicleCase
+    raise AttributeError(f"module {__name__!r} has no attribute {name!r}")

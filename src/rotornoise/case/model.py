@@ -9,7 +9,7 @@ the result again, so a change made in Python is validated exactly as the same ch
 from __future__ import annotations
 
 import copy
-from importlib import resources
+from importlib import import_module, resources
 from pathlib import Path
 
 from rotornoise.case.input_keys import naming_inputs
@@ -17,6 +17,9 @@ from rotornoise.case.tables import CaseTable, closest, read_toml
 from rotornoise.errors import InputError
 
 __all__ = ["Case", "load_case", "parse_case", "default_case_path", "case_kind"]
+
+
+KIND_MODULES = {"rotor": "rotornoise.case.rotor_case", "vehicle": "rotornoise.case.vehicle_case"}
 
 
 def case_kind(data: dict) -> str:
@@ -98,8 +101,11 @@ def parse_case(data: dict, path: Path | None = None, base_dir: Path | None = Non
     if not isinstance(data, dict):
         raise InputError("a case is a table of tables", source=str(path) if path else "case")
     CaseTable(data, "", str(path) if path else "case")
+    kind = case_kind(data)
+    if kind not in Case.kinds:  # each kind's module registers it when imported, which happens on first use
+        import_module(KIND_MODULES[kind])
     with naming_inputs(data, path):  # a vehicle case trims its rotors and builds their polars while it is read
-        return Case.kinds[case_kind(data)].parse(data, path, base_dir=base_dir)
+        return Case.kinds[kind].parse(data, path, base_dir=base_dir)
 
 
 def default_case_path() -> Path:

@@ -22,7 +22,6 @@ from rotornoise.acoustics.observers import Observers
 from rotornoise.case.input_keys import naming_inputs
 from rotornoise.case.model import Case
 from rotornoise.case.rotor_case import LoadsSettings, OperatingSettings, RotorCase, RotorSettings
-from rotornoise.case.vehicle_case import VehicleCase, rotor_discretisation
 from rotornoise.chain.resources import check_resources, check_steps
 from rotornoise.chain.result import FlightResult, PeriodicResult, Result
 from rotornoise.errors import InputError
@@ -32,12 +31,13 @@ __all__ = ["run", "periodic_case"]
 _Z = np.array([0.0, 0.0, 1.0])
 
 
-def periodic_case(case: VehicleCase) -> RotorCase | None:
+def periodic_case(case) -> RotorCase | None:
     """The single-rotor (hub-frame) form of a vehicle case whose noise is periodic at its observers, or None.
 
     See the module docstring for the conditions. Observer positions become hub-frame positions (observer minus hub,
     the hub at the manoeuvre's start position plus the rotor's place relative to the centre of mass).
     """
+    from rotornoise.case.vehicle_case import rotor_discretisation
     from rotornoise.vehicle.manoeuvre import KinematicManoeuvre
 
     v = case.vehicle
@@ -99,7 +99,7 @@ def _run(case: Case, progress: bool) -> Result:
     if isinstance(case, RotorCase):
         check_resources(case, periodic=True)
         return PeriodicResult(case, predict(case, progress=progress))
-    if isinstance(case, VehicleCase):
+    if isinstance(case, Case) and case.kind == "vehicle":  # (the vehicle modules load only for vehicles)
         check_steps(case)
         reduced = periodic_case(case)
         if reduced is not None:

@@ -120,8 +120,6 @@ def run(args) -> int:
 
 
 def _run_case(case, args) -> int:
-    from rotornoise.chain.manoeuvre import fly_case
-    from rotornoise.chain.result import FlightResult
     from rotornoise.chain.run import run as run_case
     from rotornoise.io.outputs import safe_file_name
 
@@ -130,6 +128,9 @@ def _run_case(case, args) -> int:
     if wants_map(args):
         return _run_map(case, out, args, progress)
     if case.kind == "vehicle" and args.no_noise:
+        from rotornoise.chain.manoeuvre import fly_case
+        from rotornoise.chain.result import FlightResult
+
         result = FlightResult(case, fly_case(case, noise=False, progress=progress))
     else:
         result = run_case(case, progress=progress)

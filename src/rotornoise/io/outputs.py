@@ -15,9 +15,11 @@ import math
 import os
 from contextlib import contextmanager
 from pathlib import Path
-from typing import Iterable, Sequence
+from typing import Iterable, Mapping, Sequence
 
 import numpy as np
+
+from rotornoise.io.netcdf import NetcdfDataset, write_plain_netcdf
 
 __all__ = ["atomic_path", "write_text", "write_csv", "write_table", "write_json", "write_netcdf", "format_cell",
            "safe_file_name"]
@@ -75,28 +77,126 @@ def write_csv(path: str | Path, header: Sequence[str], rows: Iterable[Sequence])
 
 
 def write_table(path: str | Path, columns) -> Path:
-    """Write a table of columns atomically as CSV (vectorised: pandas' C writer).
+    """Write a table of columns atomically as CSV, formatted a column at a time (no pandas import).
 
     Parameters
     ----------
     path : str or Path
         The file.
     columns : mapping of str to array_like, or a pandas DataFrame
-        Equal-length columns. Floats are written with 8 significant digits; NaN and None write an empty cell
-        ("no value"); infinities are refused.
-    """
-    import pandas as pd
+        Equal-length 1-D columns (a DataFrame is read through ``.columns`` and ``[name]``). Float columns are
+        written with 8 significant digits (``%.8g``), NaN and None as an empty cell ("no value"); infinities are
+        refused (ValueError). Booleans write ``true``/``false``, integers as integers, strings quoted as the csv
+        module's QUOTE_MINIMAL does. A list is typed as pandas types it: all bools, all integers, numbers and None
+        (floats, None as NaN), anything else cell by cell.
 
-    frame = columns if isinstance(columns, pd.DataFrame) else pd.DataFrame(dict(columns))
-    numeric = frame.select_dtypes(include="number")
-    if numeric.size and np.isinf(numeric.to_numpy(dtype=float)).any():
-        raise ValueError("refusing to write a non-finite number (inf) to an output file")
-    frame = frame.copy()
-    for name in frame.columns:
-        if frame[name].dtype == bool:
-            frame[name] = np.where(frame[name], "true", "false")
-    text = frame.to_csv(index=False, float_format="%.8g", na_rep="", lineterminator="\n")
-    return write_text(path, text)
+    The bytes are those of ``DataFrame.to_csv(index=False, float_format="%.8g", na_rep="", lineterminator="\\n")``
+    with boolean columns written as true/false (tests/test_outputs_table.py).
+    """
+    if hasattr(columns, "columns") and not isinstance(columns, Mapping):
+        columns = {name: columns[name] for name in columns.columns}
+    names = [str(name) for name in columns]
+    single = len(names) == 1
+    cells = []
+    n_rows = None
+    for name, values in zip(names, columns.values()):
+        column = _column_array(values)
+        if column.ndim != 1:
+            raise ValueError(f"table column {name!r} has shape {column.shape}, expected one dimension")
+        if n_rows is None:
+            n_rows = column.size
+        elif column.size != n_rows:
+            raise ValueError(f"table column {name!r} has {column.size} rows, the first column has {n_rows}")
+        cells.append(_column_cells(column, single))
+    lines = [",".join(_header_cell(name, single) for name in names)]
+    lines.extend(map(",".join, zip(*cells)))
+    return write_text(path, "\n".join(lines) + "\n")
+
+
+_CSV_SPECIAL = (",", '"', "\n")  # delimiter, quote character, line terminator
+_FLOAT_FORMAT = "%.8g"
+
+
+def _quoted(text: str) -> str:
+    """``text`` as the csv module writes it under QUOTE_MINIMAL (Python docs, csv: a field holding the delimiter,
+    the quote character or a character of the line terminator is quoted, its quote characters doubled)."""
+    if any(ch in text for ch in _CSV_SPECIAL):
+        return '"' + text.replace('"', '""') + '"'
+    return text
+
+
+def _header_cell(name: str, single: bool) -> str:
+    return '""' if single and name == "" else _quoted(name)
+
+
+def _column_array(values) -> np.ndarray:
+    """``values`` as a 1-D array typed as pandas types a column (``write_table``)."""
+    if isinstance(values, np.ndarray):
+        return values
+    if hasattr(values, "dtype") and hasattr(values, "to_numpy"):  # a pandas Series
+        return np.asarray(values.to_numpy())
+    items = list(values)
+    if items and all(isinstance(v, (bool, np.bool_)) for v in items):
+        return np.array(items, dtype=bool)
+    numbers = [v for v in items if v is not None]
+    if numbers and all(isinstance(v, (int, float, np.integer, np.floating)) and not isinstance(v, (bool, np.bool_))
+                       for v in numbers):
+        if len(numbers) == len(items) and all(isinstance(v, (int, np.integer)) for v in items):
+            return np.array(items)
+        return np.array([np.nan if v is None else v for v in items], dtype=float)
+    out = np.empty(len(items), dtype=object)
+    out[:] = items
+    return out
+
+
+def _refuse_infinity(value) -> None:
+    raise ValueError(f"refusing to write a non-finite number ({value}) to an output file")
+
+
+def _column_cells(column: np.ndarray, single: bool) -> list[str]:
+    """The CSV cells of one column (``write_table``); ``single``: the table's only column, whose empty cells the
+    csv module writes as ``""``."""
+    kind = column.dtype.kind
+    if kind == "b":
+        return np.where(column, "true", "false").tolist()
+    if kind in "iu":
+        return list(map(str, column.tolist()))
+    if kind == "f":
+        finite = np.isfinite(column)
+        infinite = ~finite & ~np.isnan(column)
+        if infinite.any():
+            _refuse_infinity(column[infinite][0])
+        cells = [_FLOAT_FORMAT % v for v in column.tolist()]
+        empty = '""' if single else ""
+        for i in np.flatnonzero(~finite).tolist():
+            cells[i] = empty
+        return cells
+    memo: dict = {}
+    cells = []
+    for value in column.tolist():
+        key = (type(value), value)  # typed: True == 1 == 1.0 in a dict
+        try:
+            cell = memo.get(key)
+        except TypeError:  # unhashable
+            cell = key = None
+        if cell is None:
+            cell = _object_cell(value, single)
+            if key is not None:
+                memo[key] = cell
+        cells.append(cell)
+    return cells
+
+
+def _object_cell(value, single: bool) -> str:
+    """One cell of a column of Python objects: None and NaN empty, booleans true/false, anything else its ``str``."""
+    if value is None or (isinstance(value, (float, np.floating)) and np.isnan(value)):
+        return '""' if single else ""
+    if isinstance(value, (float, np.floating)) and np.isinf(value):
+        _refuse_infinity(value)
+    if isinstance(value, (bool, np.bool_)):
+        return "true" if value else "false"
+    text = str(value)
+    return '""' if single and text == "" else _quoted(text)
 
 
 def _jsonable(value):
@@ -125,69 +225,20 @@ def write_json(path: str | Path, data: dict) -> Path:
 
 
 def write_netcdf(path: str | Path, dataset) -> Path:
-    """Write an xarray ``Dataset`` to netCDF-4 atomically.
+    """Write a :class:`~rotornoise.io.netcdf.NetcdfDataset` or an xarray ``Dataset`` to netCDF-4 atomically.
 
-    Datasets of plain numbers and strings (every dataset rotornoise builds) are written with h5netcdf directly, as
-    xarray's own writer would lay them out (dimension scales, ``coordinates`` attributes naming the auxiliary
-    coordinates, NaN as ``_FillValue`` of floating-point variables, variable-length UTF-8 strings); anything else
-    (dates, booleans, dask-backed data) goes through ``Dataset.to_netcdf``. The direct path exists because
-    ``to_netcdf`` imports dask.distributed to ask for a scheduler, about half a second of every run.
+    Datasets of plain numbers and strings (every dataset rotornoise builds) are written with h5netcdf directly
+    (:func:`rotornoise.io.netcdf.write_plain_netcdf`, the layout of xarray's own writer), an xarray Dataset after
+    :meth:`~rotornoise.io.netcdf.NetcdfDataset.from_xarray`; anything else (dates, booleans, dask-backed data) goes
+    through ``Dataset.to_netcdf``. The direct path exists because ``to_netcdf`` imports dask.distributed to ask for
+    a scheduler, about half a second of every run, and because a steady run need not import xarray at all.
     """
+    plain = dataset if isinstance(dataset, NetcdfDataset) else NetcdfDataset.from_xarray(dataset)
     with atomic_path(path) as tmp:
-        if not _write_plain_netcdf(tmp, dataset):
-            dataset.to_netcdf(tmp, engine="h5netcdf")
+        if not write_plain_netcdf(tmp, plain):
+            xr_dataset = plain.to_xarray() if dataset is plain else dataset
+            xr_dataset.to_netcdf(tmp, engine="h5netcdf")
     return Path(path)
-
-
-def _plain(var) -> bool:
-    return isinstance(var.data, np.ndarray) and (var.dtype.kind in "fiu" or var.dtype.kind == "U"
-                                   or (var.dtype.kind == "O" and all(isinstance(v, str) for v in var.values.ravel())))
-
-
-def _attr(value):
-    if isinstance(value, (str, int, float, np.integer, np.floating)):
-        return value
-    if isinstance(value, (list, tuple, np.ndarray)) and all(isinstance(v, (int, float, np.integer, np.floating))
-                                                            for v in np.ravel(value)):
-        return np.asarray(value)
-    raise TypeError(value)
-
-
-def _write_plain_netcdf(path, dataset) -> bool:
-    """Write ``dataset`` with h5netcdf; False (nothing written) when it holds anything but numbers and strings."""
-    variables = dataset.variables
-    if not all(_plain(v) for v in variables.values()):
-        return False
-    try:
-        attrs = {name: {k: _attr(a) for k, a in v.attrs.items()} for name, v in variables.items()}
-        global_attrs = {k: _attr(a) for k, a in dataset.attrs.items()}
-    except TypeError:
-        return False
-    import h5netcdf
-    import h5py
-
-    index = set(dataset.dims) & set(variables)
-    aux = [name for name in dataset.coords if name not in index]
-    with h5netcdf.File(path, "w") as f:
-        f.dimensions = {name: int(size) for name, size in dataset.sizes.items()}
-        for name in [*sorted(index, key=list(variables).index), *[n for n in variables if n not in index]]:
-            var = variables[name]
-            data = var.values
-            if data.dtype.kind in "UO":
-                out = f.create_variable(name, var.dims, dtype=h5py.string_dtype("utf-8"))
-                out[...] = data.astype(object)
-            else:
-                fill = {"fillvalue": np.nan} if data.dtype.kind == "f" else {}
-                out = f.create_variable(name, var.dims, dtype=data.dtype, data=data, **fill)
-            for k, a in attrs[name].items():
-                out.attrs[k] = a
-            if name not in dataset.coords:
-                mine = [c for c in aux if set(variables[c].dims) <= set(var.dims)]
-                if mine:
-                    out.attrs["coordinates"] = " ".join(sorted(mine))
-        for k, a in global_attrs.items():
-            f.attrs[k] = a
-    return True
 
 
 def safe_file_name(name: str) -> str:

@@ -10,6 +10,7 @@ from __future__ import annotations
 from datetime import datetime, timezone
 
 from rotornoise import __version__
+from rotornoise.io.netcdf import NetcdfDataset
 
 __all__ = ["describe", "CONVENTIONS", "REFERENCES"]
 
@@ -22,12 +23,13 @@ _DIMENSIONLESS = "1"
 
 
 def describe(ds, title: str, frame: str, command: str = "rotornoise run"):
-    """``ds`` with the CF global attributes and coordinate roles (module docstring).
+    """``ds`` with the CF global attributes and coordinate roles (module docstring); ``ds`` is left unchanged.
 
     Parameters
     ----------
-    ds : xarray.Dataset
-        Variables on an ``observer`` dimension (and time, frequency, band or window dimensions).
+    ds : rotornoise.io.netcdf.NetcdfDataset or xarray.Dataset
+        Variables on an ``observer`` dimension (and time, frequency, band or window dimensions). An xarray Dataset
+        is converted to a NetcdfDataset and back (encodings are not carried), and an xarray Dataset returned.
     title : str
         What the file holds.
     frame : str
@@ -40,22 +42,25 @@ def describe(ds, title: str, frame: str, command: str = "rotornoise run"):
     ValueError
         A variable or coordinate without ``units`` or ``long_name`` (a programming error: every writer names them).
     """
-    ds = ds.copy()
-    if "observer" in ds.coords:
-        ds["observer"].attrs.update(cf_role="timeseries_id", long_name="observer name", units=_DIMENSIONLESS)
+    if not isinstance(ds, NetcdfDataset):
+        return describe(NetcdfDataset.from_xarray(ds), title, frame, command).to_xarray()
+    coords = ds.coords
+    roles: dict[str, dict] = {}
+    if "observer" in coords:
+        roles["observer"] = {"cf_role": "timeseries_id", "long_name": "observer name", "units": _DIMENSIONLESS}
     for name, axis in _AXES.items():
-        if name in ds.coords:
-            ds[name].attrs.setdefault("axis", axis)
-    if "time" in ds.coords:
-        ds["time"].attrs.setdefault("standard_name", "time")
-    for name in list(ds.data_vars) + list(ds.coords):
-        attrs = ds[name].attrs
+        if name in coords and "axis" not in coords[name].attrs:
+            roles.setdefault(name, {})["axis"] = axis
+    if "time" in coords and "standard_name" not in coords["time"].attrs:
+        roles.setdefault("time", {})["standard_name"] = "time"
+    ds = ds.replace(variable_attrs=roles)
+    for name in [*ds.data_vars, *ds.coords]:
+        attrs = ds.variables[name].attrs
         if "units" not in attrs or "long_name" not in attrs:
             raise ValueError(f"netCDF variable {name!r} needs units and long_name, has {sorted(attrs)}")
     stamp = datetime.now(timezone.utc).strftime("%Y-%m-%dT%H:%M:%SZ")
-    ds.attrs.update({
+    return ds.replace(attrs={
         "Conventions": CONVENTIONS, "title": title, "source": f"rotornoise {__version__}",
         "history": f"{stamp} {command}", "references": REFERENCES, "featureType": "timeSeries",
         "frame": frame,
     })
-    return ds

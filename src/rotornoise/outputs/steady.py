@@ -9,9 +9,11 @@ import numpy as np
 
 from rotornoise.aero.loads import azimuth_mean
 from rotornoise.errors import InputError
+from rotornoise.io.netcdf import NetcdfDataset
+from rotornoise.outputs.cf import describe
 
-__all__ = ["write_results", "loads_columns", "pressure_dataset", "spectra_dataset", "run_dataset", "band_mechanisms",
-           "narrowband_mechanisms", "metric_columns"]
+__all__ = ["write_results", "loads_columns", "pressure_dataset", "spectra_dataset", "run_dataset", "pressure_data",
+           "spectra_data", "band_mechanisms", "narrowband_mechanisms", "metric_columns"]
 
 
 def loads_columns(result) -> dict:
@@ -88,7 +90,7 @@ def _write_files(result, out: Path, contract, report: bool) -> list[Path]:
     if o.spectra_netcdf:
         from rotornoise.io.outputs import write_netcdf
 
-        files.append(write_netcdf(out / "spectra.nc", spectra_dataset(result)))
+        files.append(write_netcdf(out / "spectra.nc", spectra_data(result)))
     if result.case.metrics.enabled:
         from rotornoise.io.outputs import write_table
 
@@ -141,14 +143,10 @@ def _observer_coords(obs) -> dict:
     return coords
 
 
-def pressure_dataset(result):
-    """The tonal pressure histories of a steady run (``pressure.nc``) as a CF xarray Dataset: the acoustic pressure
-    (mean-free over the period) per component, and the static (0 Hz) near-field pressure of the steady loads as
-    variables of their own."""
-    import xarray as xr
-
-    from rotornoise.outputs.cf import describe
-
+def pressure_data(result) -> NetcdfDataset:
+    """The tonal pressure histories of a steady run (``pressure.nc``) as a CF :class:`NetcdfDataset`: the acoustic
+    pressure (mean-free over the period) per component, and the static (0 Hz) near-field pressure of the steady
+    loads as variables of their own."""
     coords = _observer_coords(result.observers)
     data = {}
     if result.tonal is not None:
@@ -163,28 +161,30 @@ def pressure_dataset(result):
             data[f"static_{name}"] = (("observer",), values,
                                       {"units": "Pa", "long_name": f"static (0 Hz) near-field {name} pressure of the "
                                                                    "steady loads, not sound"})
-    ds = xr.Dataset(data, coords=coords)
-    return describe(ds, f"rotornoise: {result.case.name}, tonal pressure over one period",
-                    "hub frame (wind-tunnel frame), docs/architecture.md")
+    return describe(NetcdfDataset.build(data, coords), f"rotornoise: {result.case.name}, tonal pressure over one "
+                    "period", "hub frame (wind-tunnel frame), docs/architecture.md")
 
 
-def spectra_dataset(result):
-    """The levels and spectra of a steady run (``spectra.nc``) as a CF xarray Dataset: the directivity levels per
-    observer, and narrowband (per bin) and 1/3-octave levels of the tonal and broadband parts and of each BPM
-    mechanism [dB re 20 uPa] (NaN where there is no energy)."""
-    import xarray as xr
+def pressure_dataset(result):
+    """:func:`pressure_data` as an xarray Dataset (the library API, ``PeriodicResult.to_xarray()``)."""
+    return pressure_data(result).to_xarray()
 
-    from rotornoise.outputs.cf import describe
+
+def spectra_data(result) -> NetcdfDataset:
+    """The levels and spectra of a steady run (``spectra.nc``) as a CF :class:`NetcdfDataset`: the directivity
+    levels per observer, and narrowband (per bin) and 1/3-octave levels of the tonal and broadband parts and of
+    each BPM mechanism [dB re 20 uPa] (NaN where there is no energy)."""
     from rotornoise.outputs.contract import DIRECTIVITY_COLUMNS
     from rotornoise.signal.levels import level_db
 
-    ds = xr.Dataset(coords={
+    coords = {
         **_observer_coords(result.observers),
         "frequency": ("frequency", result.narrowband_frequency, {"units": "Hz", "long_name": "narrowband bin centre"}),
-        "band": ("band", result.bands.nominal, {"units": "Hz", "long_name": "nominal 1/3-octave band centre"})})
+        "band": ("band", result.bands.nominal, {"units": "Hz", "long_name": "nominal 1/3-octave band centre"})}
+    data = {}
     for name in DIRECTIVITY_COLUMNS:
         if name in result.levels:
-            ds[name] = ("observer", result.levels[name], {"units": "dB", "long_name": name.replace("_", " ")})
+            data[name] = ("observer", result.levels[name], {"units": "dB", "long_name": name.replace("_", " ")})
     parts = {"tonal": (result.tonal_narrow_msp, result.tonal_band_msp),
              "broadband": (result.broadband_narrow_msp, result.broadband_band_msp)}
     narrow_m, band_m = narrowband_mechanisms(result) or {}, band_mechanisms(result) or {}
@@ -192,15 +192,20 @@ def spectra_dataset(result):
     for part, (narrow, band) in parts.items():
         label = f"BPM {part.replace('_', ' ')}" if part in band_m else part
         if narrow is not None:
-            ds[f"spl_narrowband_{part}"] = (("observer", "frequency"), level_db(narrow),
-                                            {"units": "dB", "long_name": f"{label} SPL per narrowband bin"})
+            data[f"spl_narrowband_{part}"] = (("observer", "frequency"), level_db(narrow),
+                                              {"units": "dB", "long_name": f"{label} SPL per narrowband bin"})
         if band is not None:
-            ds[f"spl_band_{part}"] = (("observer", "band"), level_db(band),
-                                      {"units": "dB", "long_name": f"{label} 1/3-octave band SPL"})
-    ds["spl_band_total_A"] = (("observer", "band"), level_db(result.total_band_msp_a),
-                              {"units": "dB(A)", "long_name": "A-weighted total 1/3-octave band SPL"})
-    return describe(ds, f"rotornoise: {result.case.name}, levels and spectra",
+            data[f"spl_band_{part}"] = (("observer", "band"), level_db(band),
+                                        {"units": "dB", "long_name": f"{label} 1/3-octave band SPL"})
+    data["spl_band_total_A"] = (("observer", "band"), level_db(result.total_band_msp_a),
+                                {"units": "dB(A)", "long_name": "A-weighted total 1/3-octave band SPL"})
+    return describe(NetcdfDataset.build(data, coords), f"rotornoise: {result.case.name}, levels and spectra",
                     "hub frame (wind-tunnel frame), docs/architecture.md")
+
+
+def spectra_dataset(result):
+    """:func:`spectra_data` as an xarray Dataset (the library API, ``PeriodicResult.to_xarray()``)."""
+    return spectra_data(result).to_xarray()
 
 
 def run_dataset(result):
@@ -214,7 +219,7 @@ def run_dataset(result):
 def _write_pressure(path: Path, result) -> Path:
     from rotornoise.io.outputs import write_netcdf
 
-    return write_netcdf(path, pressure_dataset(result))
+    return write_netcdf(path, pressure_data(result))
 
 
 def _write_audio(folder: Path, result) -> tuple[list[Path], dict]:

@@ -108,3 +108,118 @@ def test_netcdf_writer_imports_no_distributed(tmp_path):
             "print(sorted(m for m in ('distributed', 'dask.distributed') if m in sys.modules))")
     out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True)
     assert out.stdout.strip() == "[]"
+
+
+def _example_dataset():
+    return xr.Dataset(
+        {"p": (("observer", "time"), np.arange(6.0).reshape(2, 3), {"units": "Pa", "long_name": "pressure"}),
+         "p32": (("observer", "time"), np.arange(6.0, dtype=np.float32).reshape(2, 3), {"units": "Pa"}),
+         "count": ("observer", np.array([3, 4], dtype=np.int32), {"units": "1"}),
+         "level": ("observer", [np.nan, 61.5], {"units": "dB"})},
+        coords={"observer": ("observer", ["mic 1", "micé"], {"long_name": "name"}),
+                "time": ("time", [0.0, 0.5, 1.0], {"units": "s", "axis": "T"}),
+                "x": ("observer", [1.0, 2.0], {"units": "m"}),
+                "reception_time": (("observer", "time"), np.ones((2, 3)), {"units": "s"})},
+        attrs={"Conventions": "CF-1.10", "version": 3, "range": [1.0, 2.0]})
+
+
+def test_neutral_dataset_writes_what_xarray_writes(tmp_path):
+    """A NetcdfDataset built without xarray (as the steady run builds pressure.nc and spectra.nc) writes the file
+    that xarray's ``to_netcdf`` writes of the same data: read back with both engines, every variable, coordinate and
+    attribute identical, and the ``coordinates`` attribute names the auxiliary coordinates of each variable."""
+    from rotornoise.io.netcdf import NetcdfDataset
+    from rotornoise.io.outputs import write_netcdf
+
+    ds = _example_dataset()
+    spec = {name: (v.dims, v.values, dict(v.attrs)) for name, v in ds.variables.items()}
+    neutral = NetcdfDataset.build({k: spec[k] for k in ds.data_vars}, {k: spec[k] for k in ds.coords},
+                                  dict(ds.attrs))
+    write_netcdf(tmp_path / "neutral.nc", neutral)
+    ds.to_netcdf(tmp_path / "xarray.nc", engine="h5netcdf")
+    with xr.open_dataset(tmp_path / "xarray.nc", engine="h5netcdf") as expected:
+        for engine in ("h5netcdf", "netcdf4"):
+            with xr.open_dataset(tmp_path / "neutral.nc", engine=engine) as got:
+                xr.testing.assert_identical(got.load(), expected.load())
+                assert got["p"].encoding["coordinates"] == "reception_time x"
+                assert got["count"].encoding["coordinates"] == "x"
+                assert got["p32"].dtype == np.float32
+    xr.testing.assert_identical(neutral.to_xarray(), ds)
+    xr.testing.assert_identical(NetcdfDataset.from_xarray(ds).to_xarray(), ds)
+
+
+def test_neutral_dataset_refuses_inconsistent_shapes():
+    from rotornoise.errors import ModelError
+    from rotornoise.io.netcdf import NetcdfDataset
+
+    with pytest.raises(ModelError, match="dimension 'observer' has length 3, another variable gives it 2"):
+        NetcdfDataset.build({"a": ("observer", [1.0, 2.0]), "b": ("observer", [1.0, 2.0, 3.0])})
+    with pytest.raises(ModelError, match=r"dimensions \('observer',\) has 2-dimensional values"):
+        NetcdfDataset.build({"a": ("observer", np.ones((2, 2)))})
+
+
+def test_describe_agrees_on_both_types():
+    """cf.describe gives the same variables and attributes to a NetcdfDataset and to an xarray Dataset (flights and
+    maps pass the latter) and changes neither input."""
+    from rotornoise.io.netcdf import NetcdfDataset
+    from rotornoise.outputs.cf import describe
+
+    ds = _example_dataset()
+    for name in ds.variables:
+        ds[name].attrs.setdefault("long_name", name)
+        ds[name].attrs.setdefault("units", "1")
+    neutral = NetcdfDataset.from_xarray(ds)
+    a = describe(ds, "t", "hub frame")
+    b = describe(neutral, "t", "hub frame").to_xarray()
+    a.attrs.pop("history"), b.attrs.pop("history")
+    xr.testing.assert_identical(a, b)
+    assert a["observer"].attrs["cf_role"] == "timeseries_id" and a["time"].attrs["standard_name"] == "time"
+    assert "cf_role" not in ds["observer"].attrs and "cf_role" not in neutral.variables["observer"].attrs
+    bad = ds.copy(deep=True)
+    del bad["count"].attrs["long_name"]
+    with pytest.raises(ValueError, match="'count' needs units and long_name"):
+        describe(bad, "t", "f")
+
+
+def test_library_datasets_equal_the_files(written):
+    """PeriodicResult.to_xarray() (built from the same neutral datasets) holds what pressure.nc and spectra.nc hold."""
+    result, out = written
+    ds = result.to_xarray()
+    for name in ("pressure.nc", "spectra.nc"):
+        with xr.open_dataset(out / name, engine="h5netcdf") as f:
+            for var in f.variables:
+                np.testing.assert_array_equal(ds[var].values, f[var].values)
+                assert {k: v for k, v in ds[var].attrs.items()} == dict(f[var].attrs), var
+
+
+def test_a_steady_run_imports_no_pandas_xarray_or_dask(shared_data, tmp_path):
+    """``rotornoise run --no-plots`` of a steady case with every table and both netCDF files imports neither pandas
+    nor xarray nor dask (about 0.6 s of start-up; issue 14): the writers format and write the files themselves."""
+    import subprocess
+    import sys
+
+    case = tmp_path / "small.toml"
+    case.write_text(f"""name = "small"
+[rotor]
+file = "{(shared_data / 'dji9443' / 'DJI9443.csv').as_posix()}"
+elements = 10
+[airfoils]
+polars = "files"
+[operating]
+rpm = 5400
+[observers]
+type = "arc"
+radius_m = 1.905
+angles_deg = [-45.0, 0.0, 30.0]
+[acoustics]
+steps_per_revolution = 36
+max_frequency_Hz = 3000
+[output]
+narrowband = true
+""")
+    out = tmp_path / "out"
+    code = ("import sys\nfrom rotornoise.cli.main import main\n"
+            f"code = main(['--quiet', 'run', {str(case)!r}, '--out', {str(out)!r}, '--no-plots'])\n"
+            "print(code, sorted(m for m in ('pandas', 'xarray', 'dask') if m in sys.modules))")
+    run = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True)
+    assert run.stdout.strip().splitlines()[-1] == "0 []", run.stderr
+    assert {"pressure.nc", "spectra.nc", "spectra_narrowband.csv", "metrics.csv"} <= {p.name for p in out.iterdir()}

@@ -166,11 +166,11 @@ def _column_cells(column: np.ndarray, single: bool) -> list[str]:
         infinite = ~finite & ~np.isnan(column)
         if infinite.any():
             _refuse_infinity(column[infinite][0])
-        cells = [_FLOAT_FORMAT % v for v in column.tolist()]
-        empty = '""' if single else ""
-        for i in np.flatnonzero(~finite).tolist():
-            cells[i] = empty
-        return cells
+        if finite.all():
+            return [_FLOAT_FORMAT % v for v in column.tolist()]
+        cells = np.full(column.size, '""' if single else "", dtype=object)  # NaN: no value
+        cells[finite] = [_FLOAT_FORMAT % v for v in column[finite].tolist()]
+        return cells.tolist()
     memo: dict = {}
     cells = []
     for value in column.tolist():

@@ -111,3 +111,11 @@ def test_no_slower_than_pandas_on_a_million_cells(tmp_path):
     theirs = best(lambda: (tmp_path / "pandas.csv").write_bytes(_pandas_csv(columns)))
     assert (tmp_path / "ours.csv").read_bytes() == (tmp_path / "pandas.csv").read_bytes()
     assert ours < 1.0 * theirs, (ours, theirs)
+
+
+def test_mixed_object_columns_write_numbers_as_numeric_columns(tmp_path):
+    """In a column of mixed Python objects, None and NaN are empty and numbers and booleans are written as in numeric
+    columns (8 significant digits, true/false), strings quoted as needed."""
+    column = np.array(["a,b", None, 1 / 3, np.nan, True, 7, ""], dtype=object)
+    write_table(tmp_path / "mixed.csv", {"v": column, "k": np.arange(7)})
+    assert (tmp_path / "mixed.csv").read_text() == 'v,k\n"a,b",0\n,1\n0.33333333,2\n,3\ntrue,4\n7,5\n,6\n'

@@ -49,6 +49,9 @@ def write_text(path: str | Path, text: str) -> Path:
     return Path(path)
 
 
+_FLOAT_FORMAT = "%.8g"  # 8 significant digits, every float cell of every table
+
+
 def format_cell(value) -> str:
     """Format one CSV cell: floats with 8 significant digits, None as empty; NaN/inf are refused."""
     if value is None:
@@ -60,7 +63,7 @@ def format_cell(value) -> str:
     if isinstance(value, (float, np.floating)):
         if not math.isfinite(float(value)):
             raise ValueError(f"refusing to write a non-finite number ({value}) to an output file")
-        return f"{float(value):.8g}"
+        return _FLOAT_FORMAT % float(value)
     return str(value)
 
 
@@ -88,10 +91,11 @@ def write_table(path: str | Path, columns) -> Path:
         written with 8 significant digits (``%.8g``), NaN and None as an empty cell ("no value"); infinities are
         refused (ValueError). Booleans write ``true``/``false``, integers as integers, strings quoted as the csv
         module's QUOTE_MINIMAL does. A list is typed as pandas types it: all bools, all integers, numbers and None
-        (floats, None as NaN), anything else cell by cell.
+        (floats, None as NaN), anything else cell by cell (:func:`format_cell`, None and NaN empty).
 
     The bytes are those of ``DataFrame.to_csv(index=False, float_format="%.8g", na_rep="", lineterminator="\\n")``
-    with boolean columns written as true/false (tests/test_outputs_table.py).
+    with boolean columns written as true/false (tests/test_outputs_table.py); a number or boolean in a column of
+    mixed Python objects is written as in a numeric column (pandas writes its ``str``).
     """
     if hasattr(columns, "columns") and not isinstance(columns, Mapping):
         columns = {name: columns[name] for name in columns.columns}
@@ -114,7 +118,6 @@ def write_table(path: str | Path, columns) -> Path:
 
 
 _CSV_SPECIAL = (",", '"', "\n")  # delimiter, quote character, line terminator
-_FLOAT_FORMAT = "%.8g"
 
 
 def _quoted(text: str) -> str:
@@ -149,10 +152,6 @@ def _column_array(values) -> np.ndarray:
     return out
 
 
-def _refuse_infinity(value) -> None:
-    raise ValueError(f"refusing to write a non-finite number ({value}) to an output file")
-
-
 def _column_cells(column: np.ndarray, single: bool) -> list[str]:
     """The CSV cells of one column (``write_table``); ``single``: the table's only column, whose empty cells the
     csv module writes as ``""``."""
@@ -165,7 +164,7 @@ def _column_cells(column: np.ndarray, single: bool) -> list[str]:
         finite = np.isfinite(column)
         infinite = ~finite & ~np.isnan(column)
         if infinite.any():
-            _refuse_infinity(column[infinite][0])
+            format_cell(column[infinite][0])  # raises: infinities are refused
         if finite.all():
             return [_FLOAT_FORMAT % v for v in column.tolist()]
         cells = np.full(column.size, '""' if single else "", dtype=object)  # NaN: no value
@@ -188,14 +187,11 @@ def _column_cells(column: np.ndarray, single: bool) -> list[str]:
 
 
 def _object_cell(value, single: bool) -> str:
-    """One cell of a column of Python objects: None and NaN empty, booleans true/false, anything else its ``str``."""
+    """One cell of a column of Python objects: None and NaN empty, anything else :func:`format_cell` (the cell
+    format of :func:`write_csv`: numbers as in numeric columns, booleans true/false) quoted as needed."""
     if value is None or (isinstance(value, (float, np.floating)) and np.isnan(value)):
         return '""' if single else ""
-    if isinstance(value, (float, np.floating)) and np.isinf(value):
-        _refuse_infinity(value)
-    if isinstance(value, (bool, np.bool_)):
-        return "true" if value else "false"
-    text = str(value)
+    text = format_cell(value)
     return '""' if single and text == "" else _quoted(text)
 
 

@@ -4,7 +4,6 @@
 tiny and huge magnitudes), None, integers, booleans and strings with commas, quotes and line breaks."""
 
 import math
-import time
 
 import numpy as np
 import pandas as pd
@@ -87,30 +86,19 @@ def test_unequal_columns_are_refused(tmp_path):
         write_table(tmp_path / "bad.csv", {"a": [1.0, 2.0], "b": [1.0]})
 
 
-def test_no_slower_than_pandas_on_a_million_cells(tmp_path):
-    """A long-form table of 10^6 cells (an observer-name column and four float columns with NaN, as
-    spectra_narrowband.csv): at most as slow as pandas' writer, measured here in the same process (pandas already
-    imported; on an idle machine the ratio is about 3 in favour of write_table)."""
+def test_a_long_table_equals_pandas(tmp_path):
+    """A long-form table of 10^5 cells (an observer-name column and four float columns with NaN over ten decades,
+    as spectra_narrowband.csv) is written byte for byte as pandas writes it (its speed:
+    benchmarks/bench_tables.py)."""
     rng = np.random.default_rng(4)
-    n = 200_000
+    n = 20_000
     columns = {"observer": np.repeat(np.array([f"theta={k}deg" for k in range(100)], dtype=object), n // 100)}
     for j in range(4):
         c = rng.normal(size=n) * 10.0 ** rng.integers(-5, 5, size=n)
         c[rng.random(n) < 0.1] = np.nan
         columns[f"spl_{j}_dB"] = c
-
-    def best(fn):
-        times = []
-        for _ in range(2):
-            t0 = time.perf_counter()
-            fn()
-            times.append(time.perf_counter() - t0)
-        return min(times)
-
-    ours = best(lambda: write_table(tmp_path / "ours.csv", columns))
-    theirs = best(lambda: (tmp_path / "pandas.csv").write_bytes(_pandas_csv(columns)))
-    assert (tmp_path / "ours.csv").read_bytes() == (tmp_path / "pandas.csv").read_bytes()
-    assert ours < 1.0 * theirs, (ours, theirs)
+    write_table(tmp_path / "ours.csv", columns)
+    assert (tmp_path / "ours.csv").read_bytes() == _pandas_csv(columns)
 
 
 def test_mixed_object_columns_write_numbers_as_numeric_columns(tmp_path):

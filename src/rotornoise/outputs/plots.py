@@ -169,8 +169,7 @@ def plot_spanwise_loading(r, Np, Tp, *, r_tip=None, reference=None, ax=None):
     if reference is not None:
         rr, nn, label = reference
         ax.plot(rr, nn, "k^", ms=4, label=label)
-    ax.set_xlabel("r/R" if r_tip else "r [m]")
-    ax.set_ylabel("load per unit span [N/m]")
+    _labels(ax, "r/R" if r_tip else "r [m]", "load per unit span [N/m]")
     ax.grid(True, alpha=0.3)
     ax.legend(fontsize="small")
     return ax
@@ -184,9 +183,9 @@ def plot_pressure_history(time, curves: dict, *, ax=None, title="", remove_mean:
         p = np.asarray(p, dtype=float)
         ax.plot(np.asarray(time) * 1e3, p - p.mean() if remove_mean else p, label=label, lw=1.2,
                 **distinct_style(n))
-    ax.set_xlabel("observer time [ms]")
     ax.ticklabel_format(axis="y", style="sci", scilimits=(-2, 3))  # short tick labels: the fixed margins keep the
-    ax.set_ylabel("acoustic pressure p' [Pa]" + (" (mean removed)" if remove_mean else ""))  # y label in view
+    _labels(ax, "observer time [ms]",  # y label in view
+            "acoustic pressure p' [Pa]" + (" (mean removed)" if remove_mean else ""))
     _title(ax, title)
     ax.grid(True, alpha=0.3)
     ax.legend(fontsize="small")
@@ -213,9 +212,26 @@ def _log_frequency_axis(ax):
     ax.xaxis.set_minor_formatter(NullFormatter())
 
 
-def _title(ax, title: str) -> None:
-    """The title at a fixed height (matplotlib otherwise measures every tick label to place it)."""
-    ax.set_title(title, y=1.0)
+def _title(ax, title: str, y: float = 1.0, **text) -> None:
+    """The title at a fixed height ``y`` [axes fraction] (matplotlib otherwise measures every tick label to place
+    it)."""
+    ax.set_title(title, y=y, **text)
+
+
+LABEL_OFFSET_PT = (22.0, 38.0)  # x label below, y label left of the axes [points]: tick labels, ticks and pads
+
+
+def _labels(ax, xlabel: str, ylabel: str) -> None:
+    """Axis labels; on a figure made here (fixed layout) at :data:`LABEL_OFFSET_PT` from the axes, so that
+    drawing does not measure every tick label to place them (on a caller's axes matplotlib places them)."""
+    ax.set_xlabel(xlabel)
+    ax.set_ylabel(ylabel)
+    if ax.figure.get_label() == FIXED_LAYOUT:
+        from matplotlib.transforms import offset_copy
+
+        dx, dy = LABEL_OFFSET_PT
+        ax.xaxis.set_label_coords(0.5, 0.0, transform=offset_copy(ax.transAxes, fig=ax.figure, y=-dx, units="points"))
+        ax.yaxis.set_label_coords(0.0, 0.5, transform=offset_copy(ax.transAxes, fig=ax.figure, x=-dy, units="points"))
 
 
 def _limit_levels(ax, curves):
@@ -262,9 +278,8 @@ def plot_narrowband(frequency, curves: dict, *, ax=None, title="", f_max=None, s
     _limit_levels(ax, curves)
     if bin_width is None and frequency.size > 1:
         bin_width = float(np.median(np.diff(frequency)))
-    ax.set_xlabel("frequency [Hz]")
-    ax.set_ylabel("SPL per \N{GREEK CAPITAL LETTER DELTA}f bin [dB re 20 uPa]"
-                  + (f", \N{GREEK CAPITAL LETTER DELTA}f = {bin_width:.3g} Hz" if bin_width else ""))
+    _labels(ax, "frequency [Hz]", "SPL per \N{GREEK CAPITAL LETTER DELTA}f bin [dB re 20 uPa]"
+            + (f", \N{GREEK CAPITAL LETTER DELTA}f = {bin_width:.3g} Hz" if bin_width else ""))
     _title(ax, title)
     ax.grid(True, which="both", alpha=0.3)
     ax.legend(fontsize="small")
@@ -286,8 +301,7 @@ def plot_third_octave(centers, curves: dict, *, ax=None, title="", style=None, e
     _log_frequency_axis(ax)
     ax.set_xlim(lower.min(), upper.max())
     _limit_levels(ax, curves)
-    ax.set_xlabel("frequency [Hz] (1/3-octave band edges)")
-    ax.set_ylabel("band SPL [dB re 20 uPa]")
+    _labels(ax, "frequency [Hz] (1/3-octave band edges)", "band SPL [dB re 20 uPa]")
     _title(ax, title)
     ax.grid(True, which="both", alpha=0.3)
     ax.legend(fontsize="small")
@@ -328,6 +342,6 @@ def plot_directivity(angle, curves: dict, *, ax=None, title="", style=None, r_mi
         ax.set_thetagrids(np.arange(-90, 91, 30), [f"{d:d}°" for d in range(-90, 91, 30)])
         ax.set_rlabel_position(-90)  # along the straight edge below the centre, outside the data
     ax.tick_params(axis="y", labelsize=7)
-    ax.set_title(title, fontsize=10)
+    _title(ax, title, y=1.07, fontsize=10)  # above the 90 deg label
     ax.legend(loc="upper left", bbox_to_anchor=(1.05, 1.0), fontsize=7)
     return ax

@@ -45,7 +45,10 @@ def level_db(msp, floor_db: float | None = None, *, drop_below: float | None = N
     if floor_db is None:
         with np.errstate(invalid="ignore"):
             positive = msp > 0 if drop_below is None else msp >= P_REF**2 * 10.0 ** (drop_below / 10.0)
-        return np.where(positive, 10.0 * np.log10(np.where(positive, msp, P_REF**2) / P_REF**2), np.nan)
+        out = np.full(msp.shape, np.nan)
+        np.log10(msp / P_REF**2, out=out, where=positive)  # only where there is a level: no log of zeros
+        out *= 10.0
+        return out
     if not np.all(np.isfinite(msp)) or np.any(msp < 0):
         raise InputError("mean-square pressure must be finite and >= 0 Pa^2 to take a level")
     floor = P_REF**2 * 10.0 ** (floor_db / 10.0)

@@ -105,12 +105,28 @@ def _run_map(case, out: Path, args, progress: bool) -> int:
     return 0
 
 
+def _steady_figures_expected(args) -> bool:
+    """Whether this run will draw a steady rotor's figures: plots on, no map, and a case file without a
+    ``[vehicle]`` table (read with tomllib alone; any problem with the file is reported by the case reader)."""
+    if args.no_plots or wants_map(args):
+        return False
+    if args.case is None:
+        return True
+    import tomllib
+
+    try:
+        with open(args.case, "rb") as handle:
+            return "vehicle" not in tomllib.load(handle)
+    except (OSError, tomllib.TOMLDecodeError):
+        return False
+
+
 def run(args) -> int:
     """Run the case and write every file of its output contract."""
     from rotornoise.outputs.forked import standing_by
 
     # the figures' process is forked now, before any thread starts: it imports matplotlib during the run
-    with standing_by("rotornoise.outputs.run_plots", enabled=not args.no_plots and not wants_map(args)):
+    with standing_by("rotornoise.outputs.run_plots", enabled=_steady_figures_expected(args)):
         from rotornoise.case import load_case
         from rotornoise.case.input_keys import naming_inputs
 

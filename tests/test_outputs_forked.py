@@ -92,3 +92,35 @@ def test_standing_by_does_nothing_when_writers_are_serial(monkeypatch):
         assert __name__ not in forked._STANDING
         pid, prepared = start(_prepared_pid).result()
     assert pid == os.getpid() and prepared == []
+
+
+def test_rotornoise_run_draws_its_figures_in_the_standby_child(shared_data, tmp_path):
+    """``rotornoise run`` of a steady case forks the figures' process before the run: the PNGs are written, and
+    the command's own process never imports matplotlib (the standby child took the figures)."""
+    import subprocess
+
+    case = tmp_path / "small.toml"
+    case.write_text(f"""name = "small"
+[rotor]
+file = "{(shared_data / 'dji9443' / 'DJI9443.csv').as_posix()}"
+elements = 10
+[airfoils]
+polars = "files"
+[operating]
+rpm = 5400
+[observers]
+type = "arc"
+radius_m = 1.905
+angles_deg = [-45.0, 0.0, 30.0]
+[acoustics]
+steps_per_revolution = 36
+max_frequency_Hz = 3000
+""")
+    out = tmp_path / "out"
+    code = ("import sys\nfrom rotornoise.cli.main import main\n"
+            f"code = main(['--quiet', 'run', {str(case)!r}, '--out', {str(out)!r}])\n"
+            "print(code, 'matplotlib' in sys.modules)")
+    env = {k: v for k, v in os.environ.items() if k != "ROTORNOISE_SERIAL_WRITERS"}
+    run = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True, env=env)
+    assert run.stdout.strip().splitlines()[-1] == "0 False", run.stderr
+    assert len(list((out / "plots").glob("*.png"))) == 6

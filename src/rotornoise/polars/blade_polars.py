@@ -38,7 +38,14 @@ from rotornoise.polars.corrections import (
     check_extrapolation_range,
     extrapolate_360,
 )
-from rotornoise.polars.polar import N_CELLS, Polar, SplineBank, blend_tables, correct_table, polar_from_tables
+from rotornoise.polars.polar import (
+    N_CELLS,
+    Polar,
+    SplineBank,
+    blend_tables,
+    correct_coefficients,
+    polar_from_tables,
+)
 from rotornoise.polars.sources import SOURCES, computed_tables, make_source
 from rotornoise.polars.xfoil import XfoilSettings
 
@@ -78,7 +85,7 @@ def _pair_values(inboard: PolarTable, outboard: PolarTable):
     alpha = alpha[np.concatenate([[True], np.diff(alpha) > 1e-9])]
     if alpha.size < 3:
         return None
-    value = (alpha, *_grouped_values([inboard], alpha), *_grouped_values([outboard], alpha))
+    value = (alpha, *(_grouped_values(t.alpha, np.column_stack([t.cl, t.cd, t.cm]), alpha) for t in (inboard, outboard)))
     for a in value:
         a.setflags(write=False)  # shared by every blended table built from the cache
     with _pair_lock:
@@ -429,25 +436,22 @@ def _is_full_range(alpha) -> bool:
     return alpha[0] <= -np.pi + FULL_RANGE_TOL and alpha[-1] >= np.pi - FULL_RANGE_TOL
 
 
-def _grouped_values(tables, nodes):
-    """(cl, cd, cm) of several tables with the same angles at ``nodes`` inside their range, as
+def _grouped_values(alpha, data, nodes):
+    """Columns ``data`` (n, p) of several tables with the angles ``alpha`` (n,) at ``nodes`` inside their range, as
     :mod:`rotornoise.polars.polar` resamples one table (the rows themselves when the nodes are the table's angles,
-    else a modified-Akima curve, Akima 1970 with the makima weights), with one interpolant for all their columns
+    else a modified-Akima curve, Akima 1970 with the makima weights), with one interpolant for all the columns
     (scipy evaluates the columns independently, with the same arithmetic)."""
-    alpha = tables[0].alpha
-    data = np.concatenate([np.column_stack([t.cl, t.cd, t.cm]) for t in tables], axis=1)
     if nodes.size == alpha.size and np.allclose(nodes, alpha, rtol=0.0, atol=1e-9):
-        values = data
-    else:
-        values = Akima1DInterpolator(alpha, data, axis=0, method="makima")(np.clip(nodes, alpha[0], alpha[-1]))
-    return [values[:, 3 * q:3 * q + 3] for q in range(len(tables))]
+        return data
+    return Akima1DInterpolator(alpha, data, axis=0, method="makima")(np.clip(nodes, alpha[0], alpha[-1]))
 
 
 def _element_banks(element_tables, mach, rotations, corrections, aspect, n_cells, stations):
     """The spline bank of every element's curves, batched over the elements: the steps of
-    :func:`rotornoise.polars.polar.polar_from_tables` (Prandtl-Glauert and Du-Selig/Eggers per table, Viterna-
-    Corrigan to +-180 deg, periodic cubic spline on ``n_cells`` cells) with the makima resampling done once per
-    group of tables that share their angles and one spline fit for all curves.
+    :func:`rotornoise.polars.polar.polar_from_tables` (Prandtl-Glauert and Du-Selig/Eggers, Viterna-Corrigan to
+    +-180 deg, periodic cubic spline on ``n_cells`` cells) done once per group of tables that share their angles
+    (the corrections row by row, :func:`rotornoise.polars.polar.correct_coefficients`; one makima resampling; one
+    extrapolation) and one spline fit for all curves.
 
     Returns ``(reynolds_nodes, table_mach, bank)``, or ``(None, None, None)`` when some table is not extrapolated
     to the full circle (then each element goes through ``polar_from_tables``)."""
@@ -455,7 +459,7 @@ def _element_banks(element_tables, mach, rotations, corrections, aspect, n_cells
         raise InputError(f"n_cells must be >= 8, got {n_cells}")
     full = np.linspace(-np.pi, np.pi, n_cells + 1)
     cd_max = corrections.resolved_cd_max(aspect) if corrections.viterna else 0.0
-    corrected, reynolds, table_mach = [], [], []
+    entries, reynolds, table_mach = [], [], []  # entries: (element, table, name for messages)
     for i, tables in enumerate(element_tables):
         name = f"element {i} (r = {stations.r[i]:.4g} m)"
         if not tables:
@@ -472,37 +476,41 @@ def _element_banks(element_tables, mach, rotations, corrections, aspect, n_cells
         for t in tables:
             if not (_is_full_range(t.alpha) or corrections.viterna):
                 return None, None, None
-            where = t.name or name
-            corrected.append((correct_table(t, mach=float(mach[i]), corrections=corrections,
-                                            rotation=rotations[i] if corrections.rotational else None, where=where),
-                              where))
+            entries.append((i, t, t.name or name))
     groups: dict = {}
-    for q, (t, _) in enumerate(corrected):
+    for q, (_, t, _) in enumerate(entries):
         groups.setdefault(t.alpha.tobytes(), []).append(q)
-    samples = [None] * len(corrected)
+    samples = np.empty((full.size, len(entries), 3))
     for members in groups.values():
-        first = corrected[members[0]][0]
-        if _is_full_range(first.alpha):
-            for q, values in zip(members, _grouped_values([corrected[q][0] for q in members], full)):
-                values = values.copy()
-                values[0] = values[-1] = 0.5 * (values[0] + values[-1])
-                samples[q] = values
+        alpha = entries[members[0]][1].alpha
+        tables = [entries[q][1] for q in members]
+        elements = [entries[q][0] for q in members]
+        where = [entries[q][2] for q in members]
+        if corrections.compressibility or corrections.rotational:
+            cl, cd = correct_coefficients(
+                alpha, np.array([t.cl for t in tables]), np.array([t.cd for t in tables]), mach=mach[elements],
+                table_mach=np.array([t.mach for t in tables]), corrections=corrections,
+                rotations=[rotations[i] if corrections.rotational else None for i in elements], where=where,
+            )
+        else:
+            cl, cd = np.array([t.cl for t in tables]), np.array([t.cd for t in tables])
+        cm = np.array([t.cm for t in tables])
+        data = np.stack([cl, cd, cm], axis=-1).transpose(1, 0, 2).reshape(alpha.size, 3 * len(members))
+        if _is_full_range(alpha):
+            values = _grouped_values(alpha, data, full).reshape(full.size, len(members), 3).copy()
+            values[0] = values[-1] = 0.5 * (values[0] + values[-1])
+            samples[:, members] = values
             continue
-        alpha = first.alpha
         inside = (full >= alpha[0] - 1e-12) & (full <= alpha[-1] + 1e-12)
-        resampled = _grouped_values([corrected[q][0] for q in members], full[inside])
-        check_extrapolation_range(alpha, corrected[members[0]][1])  # the same angles for every member
-        tables = [corrected[q][0] for q in members]
-        beyond = extrapolate_360(alpha, *(np.array([getattr(t, c) for t in tables]) for c in ("cl", "cd", "cm")),
-                                 full[~inside], cd_max, corrections.reverse_lift_factor)  # each (members, n)
-        for j, (q, values_in) in enumerate(zip(members, resampled)):
-            values = np.empty((full.size, 3))
-            values[inside] = values_in
-            values[~inside] = np.column_stack([v[j] for v in beyond])
-            values[-1] = values[0]
-            samples[q] = values
-    joint = SplineBank.from_samples(full, np.concatenate(samples, axis=1), periodic=True)
-    m = len(samples)
+        check_extrapolation_range(alpha, where[0])  # the same angles for every member
+        values = np.empty((full.size, len(members), 3))
+        values[inside] = _grouped_values(alpha, data, full[inside]).reshape(-1, len(members), 3)
+        beyond = extrapolate_360(alpha, cl, cd, cm, full[~inside], cd_max, corrections.reverse_lift_factor)
+        values[~inside] = np.stack(beyond, axis=-1).transpose(1, 0, 2)  # each (members, n_out) -> (n_out, members, 3)
+        values[-1] = values[0]
+        samples[:, members] = values
+    m = len(entries)
+    joint = SplineBank.from_samples(full, samples.reshape(full.size, 3 * m), periodic=True)
     coefficients = joint.coefficients.reshape(joint.n_cells, m, 12).transpose(1, 0, 2)
     start = 0
     for i, re in enumerate(reynolds):

@@ -197,18 +197,20 @@ def lift_linear_region(alpha, cl, linear_range, where="polar"):
 
     Parameters
     ----------
-    alpha, cl : ndarray
-        Table angles [rad] and lift coefficients [-].
+    alpha : ndarray, shape (n,)
+        Table angles [rad].
+    cl : ndarray, shape (n,) or (k, n)
+        Lift coefficients [-]; k tables with the same angles are fitted at once, row by row.
     linear_range : tuple of float
         Angles bounding the fit [rad].
-    where : str
-        Name of the table for messages.
+    where : str or sequence of str
+        Name of the table (of each of the k tables) for messages.
 
     Returns
     -------
-    cl_alpha : float
+    cl_alpha : float or ndarray, shape (k,)
         Lift slope dCl/dalpha [1/rad].
-    alpha0 : float
+    alpha0 : float or ndarray, shape (k,)
         Zero-lift angle [rad].
 
     Raises
@@ -216,25 +218,32 @@ def lift_linear_region(alpha, cl, linear_range, where="polar"):
     InputError
         Fewer than 3 table points in the range.
     ModelError
-        A non-positive lift slope.
+        A non-positive lift slope (naming the first such table).
     """
     alpha = np.asarray(alpha, dtype=float)
     cl = np.asarray(cl, dtype=float)
+    names = [where] if isinstance(where, str) else list(where)
     inside = (alpha >= linear_range[0]) & (alpha <= linear_range[1])
     if np.count_nonzero(inside) < 3:
         raise InputError(
             f"fewer than 3 points between {np.degrees(linear_range[0]):.3g} and {np.degrees(linear_range[1]):.3g} deg "
             "to fit the lift slope for the rotational correction",
-            source=where,
+            source=names[0],
         )
-    x, y = alpha[inside], cl[inside]
+    x, y = alpha[inside], cl[..., inside]
     dx = x - x.mean()
-    slope = float(np.dot(dx, y - y.mean()) / np.dot(dx, dx))  # least-squares line (normal equations, centred)
-    intercept = float(y.mean() - slope * x.mean())
-    if slope <= 0:
-        raise ModelError(f"{where}: lift slope {slope:.4g}/rad in the linear range is not positive",
+    y_mean = y.mean(axis=-1)
+    slope = ((y - y_mean[..., None]) @ dx) / np.dot(dx, dx)  # least-squares line (normal equations, centred)
+    intercept = y_mean - slope * x.mean()
+    bad = np.flatnonzero(np.atleast_1d(slope) <= 0)
+    if bad.size:
+        row = int(bad[0])
+        raise ModelError(f"{names[min(row, len(names) - 1)]}: lift slope {np.atleast_1d(slope)[row]:.4g}/rad in the "
+                         "linear range is not positive",
                          inputs={"blade": "check its polar tables", "polar_source": "choose another"})
-    return float(slope), float(-intercept / slope)
+    if cl.ndim == 1:
+        return float(slope), float(-intercept / slope)
+    return slope, -intercept / slope
 
 
 def du_selig_lift_factor(rotation: SectionRotation, cl_alpha: float, a=1.0, b=1.0, d=1.0) -> float:
@@ -270,15 +279,15 @@ def du_selig_lift(alpha, cl, cl_alpha, alpha0, f_l, taper_start=np.radians(30.0)
 
     Parameters
     ----------
-    alpha : ndarray
+    alpha : ndarray, shape (n,)
         Angle of attack [rad].
-    cl : ndarray
-        2-D lift coefficient [-].
-    cl_alpha : float
+    cl : ndarray, shape (n,) or (k, n)
+        2-D lift coefficient [-] (k tables with the same angles).
+    cl_alpha : float or ndarray, shape (k, 1)
         Lift slope [1/rad].
-    alpha0 : float
+    alpha0 : float or ndarray, shape (k, 1)
         Zero-lift angle [rad].
-    f_l : float
+    f_l : float or ndarray, shape (k, 1)
         Stall-delay factor from :func:`du_selig_lift_factor` [-].
     taper_start : float
         Angle where the taper begins [rad].
@@ -304,19 +313,19 @@ def eggers_drag(alpha, cd, delta_cl, cd_floor=None):
 
     Parameters
     ----------
-    alpha : ndarray
+    alpha : ndarray, shape (n,)
         Angle of attack [rad].
-    cd : ndarray
-        2-D drag coefficient [-].
-    delta_cl : ndarray
+    cd : ndarray, shape (n,) or (k, n)
+        2-D drag coefficient [-] (k tables with the same angles).
+    delta_cl : ndarray, shape of ``cd``
         Lift increment of the rotational correction, Cl_3D - Cl_2D [-].
     cd_floor : float, optional
-        Lowest drag allowed [-] (default: the smallest 2-D drag), so that the increment, negative between
-        alpha0 and 6.8 deg, never makes the drag fall below the section's minimum.
+        Lowest drag allowed [-] (default: the smallest 2-D drag of each table), so that the increment, negative
+        between alpha0 and 6.8 deg, never makes the drag fall below the section's minimum.
     """
     alpha = np.asarray(alpha, dtype=float)
     cd = np.asarray(cd, dtype=float)
-    floor = float(np.min(cd)) if cd_floor is None else float(cd_floor)
+    floor = np.min(cd, axis=-1, keepdims=True) if cd_floor is None else float(cd_floor)
     delta_cd = np.asarray(delta_cl) * (np.sin(alpha) - 0.12 * np.cos(alpha)) / (np.cos(alpha) + 0.12 * np.sin(alpha))
     return np.maximum(cd + delta_cd, floor)
 

@@ -36,7 +36,7 @@ from rotornoise.polars.corrections import (
 )
 from rotornoise.polars.kernels import evaluate_splines
 
-__all__ = ["Polar", "polar_from_tables", "correct_table", "blend_tables", "N_CELLS", "SplineBank"]
+__all__ = ["Polar", "polar_from_tables", "correct_table", "correct_coefficients", "blend_tables", "N_CELLS", "SplineBank"]
 
 log = logging.getLogger(__name__)
 
@@ -197,29 +197,62 @@ def correct_table(
         A new table at Mach ``mach`` (inputs untouched).
     """
     where = where or table.name or "polar"
-    cl = table.cl
-    cd = table.cd
-    out_mach = table.mach
+    cl, cd = correct_coefficients(table.alpha, table.cl[None, :], table.cd[None, :], mach=np.array([mach]),
+                                  table_mach=np.array([table.mach]), corrections=corrections, rotations=[rotation],
+                                  where=[where])
+    out_mach = float(mach) if corrections.compressibility else table.mach
+    return PolarTable(
+        alpha=table.alpha, cl=cl[0], cd=cd[0], cm=table.cm, reynolds=table.reynolds, mach=out_mach, name=table.name
+    )
+
+
+def correct_coefficients(alpha, cl, cd, *, mach, table_mach, corrections: PolarCorrections, rotations, where):
+    """The corrections of :func:`correct_table` for k tables with the same angles at once, row by row.
+
+    Parameters
+    ----------
+    alpha : ndarray, shape (n,)
+        Angles of the tables [rad].
+    cl, cd : ndarray, shape (k, n)
+        Lift and drag coefficients of each table [-].
+    mach : ndarray, shape (k,)
+        Mach number each table is corrected to [-].
+    table_mach : ndarray, shape (k,)
+        Mach number of each table's data [-].
+    corrections : PolarCorrections
+        Switches.
+    rotations : sequence of SectionRotation or None, length k
+        The section of each table (needed when ``corrections.rotational`` is on).
+    where : sequence of str, length k
+        Names for messages.
+
+    Returns
+    -------
+    cl, cd : ndarray, shape (k, n)
+        Corrected coefficients (inputs untouched).
+    """
+    cl = np.asarray(cl, dtype=float)
+    cd = np.asarray(cd, dtype=float)
     if corrections.compressibility:
-        if mach > MACH_PG_WARN:
-            log.warning("%s: Mach %.3g is beyond Prandtl-Glauert's usual validity (M < %.1f)", where, mach, MACH_PG_WARN)
-        cl = cl * prandtl_glauert_factor(mach, table.mach)
-        out_mach = float(mach)
+        for m, name in zip(np.atleast_1d(mach), where):
+            if m > MACH_PG_WARN:
+                log.warning("%s: Mach %.3g is beyond Prandtl-Glauert's usual validity (M < %.1f)", name, m, MACH_PG_WARN)
+        cl = cl * prandtl_glauert_factor(mach, table_mach)[:, None]
     if corrections.rotational:
-        if rotation is None:
+        missing = [name for r, name in zip(rotations, where) if r is None]
+        if missing:
             raise InputError(
                 "the rotational correction needs the section's r/R, c/r and tip-speed ratio; give a "
                 "SectionRotation or switch the correction off",
-                source=where,
+                source=missing[0],
             )
-        cl_alpha, alpha0 = lift_linear_region(table.alpha, cl, corrections.linear_range, where)
-        f_l = du_selig_lift_factor(rotation, cl_alpha)
-        cl_3d = du_selig_lift(table.alpha, cl, cl_alpha, alpha0, f_l, corrections.rotational_taper_start)
-        cd = eggers_drag(table.alpha, cd, cl_3d - cl)
+        cl_alpha, alpha0 = lift_linear_region(alpha, cl, corrections.linear_range, where)
+        f_l = np.array([du_selig_lift_factor(r, float(a)) for r, a in zip(rotations, cl_alpha)])
+        cl_3d = du_selig_lift(alpha, cl, cl_alpha[:, None], alpha0[:, None], f_l[:, None],
+                              corrections.rotational_taper_start)
+        cd = eggers_drag(alpha, cd, cl_3d - cl)
         cl = cl_3d
-    return PolarTable(
-        alpha=table.alpha, cl=cl, cd=cd, cm=table.cm, reynolds=table.reynolds, mach=out_mach, name=table.name
-    )
+    return cl, cd
 
 
 def _is_full_range(alpha) -> bool:

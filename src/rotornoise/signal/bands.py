@@ -23,7 +23,6 @@ from __future__ import annotations
 from dataclasses import dataclass
 
 import numpy as np
-from scipy import sparse
 
 from rotornoise.errors import InputError
 from rotornoise.signal.decibels import SPL_FLOOR_DB, level_db
@@ -252,26 +251,24 @@ def band_levels(spectrum: Spectrum, bands: Bands, method: str = "centre") -> Ban
         raise InputError("no bands to sum into")
     f = spectrum.frequency
     lo, hi = _bin_edges(f)
-    rows, cols, vals = [], [], []
-    for j, (b_lo, b_hi) in enumerate(zip(bands.lower, bands.upper)):
-        if method == "centre":
-            k = np.nonzero((f >= b_lo) & (f < b_hi))[0]
-            w = np.ones(k.size)
-        elif method == "split":
-            k = np.nonzero((hi > b_lo) & (lo < b_hi))[0]
-            width = hi[k] - lo[k]
-            overlap = np.minimum(hi[k], b_hi) - np.maximum(lo[k], b_lo)
-            w = np.divide(overlap, width, out=np.ones_like(overlap), where=width > 0)
-        else:
-            raise InputError(f"band-level method must be 'centre' or 'split', got {method!r}")
-        rows.append(k)
-        cols.append(np.full(k.size, j))
-        vals.append(w)
-    weights = sparse.csr_matrix(
-        (np.concatenate(vals), (np.concatenate(rows), np.concatenate(cols))), shape=(f.size, len(bands))
-    )
+    b_lo, b_hi = bands.lower[None, :], bands.upper[None, :]
+    if method == "centre":
+        weights = ((f[:, None] >= b_lo) & (f[:, None] < b_hi)).astype(float)  # (n_f, n_bands)
+    elif method == "split":
+        width = (hi - lo)[:, None]
+        overlap = np.minimum(hi[:, None], b_hi) - np.maximum(lo[:, None], b_lo)
+        share = np.divide(overlap, width, out=np.ones_like(overlap), where=width > 0)
+        weights = np.where((hi[:, None] > b_lo) & (lo[:, None] < b_hi), share, 0.0)
+    else:
+        raise InputError(f"band-level method must be 'centre' or 'split', got {method!r}")
     flat = spectrum.msp.reshape(-1, f.size)
-    msp = np.asarray((weights.T @ flat.T).T).reshape(spectrum.msp.shape[:-1] + (len(bands),))
+    used = weights.any(axis=1)  # bins in some band: only these contribute (a NaN elsewhere stays out)
+    flat, weights = flat[:, used], weights[used]
+    if np.all(np.isfinite(flat)):
+        msp = flat @ weights
+    else:  # a NaN or inf bin spoils only the bands it belongs to
+        msp = np.stack([flat[:, w > 0] @ w[w > 0] for w in weights.T], axis=-1)
+    msp = msp.reshape(spectrum.msp.shape[:-1] + (len(bands),))
     covered = (bands.lower >= lo[0]) & (bands.upper <= hi[-1])
     return BandSpectrum(bands, np.maximum(msp, 0.0), covered)
 

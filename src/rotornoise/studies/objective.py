@@ -113,10 +113,14 @@ class DesignSpace:
         Entries in design-vector order.
     specs : tuple of VariableSpec
         The configuration tables, in the same order (each covers one or more entries).
+
+    The resampled base blade (:func:`resampled_blade`) is computed once per blade object and kept: every design
+    of a run reshapes the same base blade.
     """
 
     variables: tuple
     specs: tuple
+    _resampled: dict = field(default_factory=dict, init=False, repr=False, compare=False)
 
     @classmethod
     def from_specs(cls, specs, case: Case) -> "DesignSpace":
@@ -178,7 +182,7 @@ class DesignSpace:
         """The blade of design ``x`` (before the tip-radius scaling)."""
         values = self.split(x)
         if any(s.mode == "points" for s in self.specs):
-            blade = resampled_blade(blade)
+            blade = self._resampled_base(blade)
         changes = {}
         for s in self.specs:
             if s.name not in ("chord", "twist", "sweep", "height"):
@@ -197,6 +201,16 @@ class DesignSpace:
                 new = dist.value + shape * blade.r_tip
             changes[s.name] = Distribution(dist.r, new)
         return replace(blade, **changes) if changes else blade
+
+    def _resampled_base(self, blade: BladeGeometry) -> BladeGeometry:
+        """:func:`resampled_blade` of ``blade``, kept for the next design (keyed by identity: blades are immutable)."""
+        kept = self._resampled.get(id(blade))
+        if kept is not None and kept[0] is blade:
+            return kept[1]
+        out = resampled_blade(blade)
+        self._resampled.clear()  # one base blade per run; never grows
+        self._resampled[id(blade)] = (blade, out)
+        return out
 
     def case(self, base: Case, x) -> Case:
         """The case of design ``x``: blade distributions, then rpm, collective and tip radius.

@@ -56,9 +56,10 @@ def test_cached_blend_equals_blend_tables_and_is_reused(stations):
     assert bp._pair_values(lo, hi)[1] is bp._pair_values(lo, hi)[1]
 
 
-def test_periodic_spline_by_fft_equals_scipys():
-    """SplineBank.from_samples' periodic spline (circulant system solved by FFT) is scipy's
-    CubicSpline(bc_type="periodic") through the same nodes, to round-off, and interpolates the samples."""
+def test_periodic_spline_equals_scipys():
+    """SplineBank.from_samples' periodic spline (the cyclic system solved by the compiled Thomas/Sherman-Morrison
+    kernel, polars.kernels.periodic_spline) is scipy's CubicSpline(bc_type="periodic") through the same nodes, to
+    round-off, and interpolates the samples."""
     from scipy.interpolate import CubicSpline
 
     from rotornoise.polars.polar import SplineBank
@@ -73,3 +74,24 @@ def test_periodic_spline_by_fft_equals_scipys():
     expected = CubicSpline(nodes, values, bc_type="periodic")(x)
     np.testing.assert_allclose(got, expected, rtol=0, atol=1e-12 * np.abs(values).max())
     np.testing.assert_allclose(bank.evaluate(np.zeros(72, dtype=np.intp), nodes[:-1]), values[:-1], atol=1e-13)
+
+
+def test_periodic_bank_of_several_curves_equals_scipys_per_curve():
+    """SplineBank.periodic with m curves of (cl, cd, cm) side by side: the coefficients of curve j, cell i, quantity q
+    equal those of scipy's periodic CubicSpline through curve j's samples (scipy's coefficients of (x - x_i)^(3 - p)
+    times h^(3 - p)), to 1e-12 of the largest; 720 cells as the element polars use."""
+    from scipy.interpolate import CubicSpline
+
+    from rotornoise.polars.polar import SplineBank
+
+    nodes = np.linspace(-np.pi, np.pi, bp.N_CELLS + 1)
+    h = nodes[1] - nodes[0]
+    rng = np.random.default_rng(5)
+    values = rng.normal(size=(nodes.size, 4, 3)) + np.sin(np.arange(1, 5))[None, :, None] * np.cos(nodes)[:, None, None]
+    values[-1] = values[0]
+    bank = SplineBank.periodic(nodes, values)
+    assert bank.coefficients.shape == (4, bp.N_CELLS, 12)
+    for j in range(4):
+        c = CubicSpline(nodes, values[:, j], bc_type="periodic").c * (h ** np.arange(3, -1, -1.0))[:, None, None]
+        expected = np.transpose(c, (1, 2, 0)).reshape(bp.N_CELLS, 12)  # (cell, 4 q + p)
+        np.testing.assert_allclose(bank.coefficients[j], expected, rtol=0, atol=1e-12 * np.abs(expected).max())

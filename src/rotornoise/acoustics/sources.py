@@ -276,18 +276,6 @@ def quarter_chord_points(stations: BladeStations, pitch: float = 0.0) -> np.ndar
     return le + QUARTER_CHORD * stations.chord[:, None] * d
 
 
-def _contour_centroid(contour):
-    """Area and area centroid of a unit contour (shoelace); a contour without area gets its mean point."""
-    x, y = contour.x, contour.y
-    cross = x * np.roll(y, -1) - np.roll(x, -1) * y
-    area = 0.5 * np.sum(cross)
-    if area <= 0:
-        return 0.0, float(np.mean(x)), float(np.mean(y))
-    cx = np.sum((x + np.roll(x, -1)) * cross) / (6.0 * area)
-    cy = np.sum((y + np.roll(y, -1)) * cross) / (6.0 * area)
-    return area, cx, cy
-
-
 def section_centroid_points(stations: BladeStations, pitch: float = 0.0) -> np.ndarray:
     """Blade-frame area centroid of each element's blended section (compact thickness location).
 
@@ -305,7 +293,7 @@ def section_centroid_points(stations: BladeStations, pitch: float = 0.0) -> np.n
     ndarray, shape (n, 3)
         ``(e_r, e_t, e_z)`` components [m].
     """
-    props = np.array([_contour_centroid(s.contour) for s in stations.sections])
+    props = np.array([s.contour.centroid for s in stations.sections])  # (area, x_c, y_c) of each station
     lo = stations.section_lower
     hi = np.minimum(lo + 1, len(stations.sections) - 1)
     w = stations.section_weight

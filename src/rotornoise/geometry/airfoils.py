@@ -9,6 +9,7 @@ from __future__ import annotations
 import hashlib
 import re
 from dataclasses import dataclass
+from functools import cached_property
 
 import numpy as np
 
@@ -81,23 +82,37 @@ class Contour:
             )
         return cls(x=x, y=y, name=name)
 
-    @property
+    @cached_property
     def signed_area(self) -> float:
-        """Cross-section area divided by chord squared [-] (shoelace formula)."""
+        """Cross-section area divided by chord squared [-] (shoelace formula); computed once (a contour is
+        immutable), as are the other shape properties."""
         x, y = self.x, self.y
         return float(0.5 * np.sum(x * np.roll(y, -1) - np.roll(x, -1) * y))
 
-    @property
+    @cached_property
     def thickness_ratio(self) -> float:
         """Maximum thickness divided by chord [-], upper minus lower surface at equal x/c."""
         xu, yu, xl, yl = self.surfaces()
         xs = np.linspace(max(xu.min(), xl.min()), min(xu.max(), xl.max()), 400)
         return float(np.max(np.interp(xs, xu, yu) - np.interp(xs, xl, yl)))
 
-    @property
+    @cached_property
     def trailing_edge_thickness(self) -> float:
         """Trailing-edge gap divided by chord [-]."""
         return float(np.hypot(self.x[0] - self.x[-1], self.y[0] - self.y[-1]))
+
+    @cached_property
+    def centroid(self) -> tuple[float, float, float]:
+        """``(area, x_c, y_c)``: area over chord squared and area centroid over chord (shoelace formulas); a
+        contour without area gets area 0 and its mean point."""
+        x, y = self.x, self.y
+        cross = x * np.roll(y, -1) - np.roll(x, -1) * y
+        area = 0.5 * np.sum(cross)
+        if area <= 0:
+            return 0.0, float(np.mean(x)), float(np.mean(y))
+        cx = np.sum((x + np.roll(x, -1)) * cross) / (6.0 * area)
+        cy = np.sum((y + np.roll(y, -1)) * cross) / (6.0 * area)
+        return float(area), float(cx), float(cy)
 
     def surfaces(self):
         """Upper and lower surfaces, each ordered by increasing x: ``(xu, yu, xl, yl)``."""

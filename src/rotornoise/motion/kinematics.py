@@ -189,11 +189,13 @@ class Kinematics:
         ``(Ro Ri)^(k) = sum_j C(k, j) Ro^(j) Ri^(k-j)``, ``(Ro Ti + To)^(k) = sum_j C(k, j) Ro^(j) Ti^(k-j) + To^(k)``."""
         R = np.zeros_like(self.R)
         T = outer.T.copy()
+        RR = outer.R[:, None] @ self.R[None, :]  # (j, m, t, 3, 3): Ro^(j) Ri^(m), all pairs in one call
+        RT = (outer.R[:, None] @ self.T[None, :, :, :, None])[..., 0]  # (j, m, t, 3): Ro^(j) Ti^(m)
         for k in range(N_DERIVATIVES + 1):
             for j in range(k + 1):
                 w = comb(k, j)
-                R[k] += w * np.einsum("tij,tjk->tik", outer.R[j], self.R[k - j])
-                T[k] += w * np.einsum("tij,tj->ti", outer.R[j], self.T[k - j])
+                R[k] += w * RR[j, k - j]
+                T[k] += w * RT[j, k - j]
         return Kinematics(self.t, R, T)
 
     def points(self, x) -> np.ndarray:
@@ -407,8 +409,10 @@ class Composed(_Transform):
     def at(self, t) -> Kinematics:
         """The composed transform and its derivatives at times ``t`` [s]."""
         t = _times(t)
-        kin = Kinematics.identity(t)
-        for part in reversed(self.parts):
+        if not self.parts:
+            return Kinematics.identity(t)
+        kin = self.parts[-1].at(t)  # identity.then(part) is the part itself
+        for part in reversed(self.parts[:-1]):
             kin = kin.then(part.at(t))
         return kin
 

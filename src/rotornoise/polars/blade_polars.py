@@ -509,9 +509,8 @@ def _element_banks(element_tables, mach, rotations, corrections, aspect, n_cells
         values[~inside] = np.stack(beyond, axis=-1).transpose(1, 0, 2)  # each (members, n_out) -> (n_out, members, 3)
         values[-1] = values[0]
         samples[:, members] = values
-    m = len(entries)
-    joint = SplineBank.from_samples(full, samples.reshape(full.size, 3 * m), periodic=True)
-    coefficients = joint.coefficients.reshape(joint.n_cells, m, 12).transpose(1, 0, 2)
+    bank = SplineBank.periodic(full, samples)
+    coefficients = bank.coefficients
     start = 0
     for i, re in enumerate(reynolds):
         if np.any(coefficients[start:start + re.size, :, 7] < 0):
@@ -521,7 +520,6 @@ def _element_banks(element_tables, mach, rotations, corrections, aspect, n_cells
     n_re = {re.size for re in reynolds}
     if len(n_re) != 1:
         return None, None, None
-    bank = SplineBank(np.ascontiguousarray(coefficients), np.repeat(joint.alpha_start, m), np.repeat(joint.alpha_step, m))
     return np.array(reynolds), np.array(table_mach), bank
 
 

@@ -1,4 +1,5 @@
-"""Compiled evaluation kernel of the polar splines (numba, compiled lazily and cached on disk).
+"""Compiled kernels of the polar splines (numba, compiled lazily and cached on disk): their evaluation
+(:func:`evaluate_splines`) and the fit of the periodic cubic splines (:func:`periodic_spline`).
 
 One loop over the query points does, per point: wrap the angle to [-pi, pi), find the cell of the uniform
 grid by arithmetic, find the Reynolds-number bracket of the point's group (blade element) and evaluate the two
@@ -12,7 +13,7 @@ from __future__ import annotations
 import numpy as np
 from numba import njit
 
-__all__ = ["evaluate_splines"]
+__all__ = ["evaluate_splines", "periodic_spline"]
 
 
 @njit(cache=True)
@@ -95,3 +96,70 @@ def evaluate_splines(coefficients, alpha_start, alpha_step, n_cells, log_nodes, 
                 cell = n_cells - 1
             _cubics(coefficients, curve * n_cells + cell, u - cell, out, k, scale)
     return out
+
+
+@njit(cache=True)
+def periodic_spline(values, out):
+    """Local cubic coefficients of the periodic cubic splines through samples at uniform nodes.
+
+    With m_i = h^2 y''(x_i), continuity of y' at the nodes gives the cyclic system
+    m_(i-1) + 4 m_i + m_(i+1) = 6 (y_(i+1) - 2 y_i + y_(i-1)), indices modulo n (de Boor, A Practical Guide to
+    Splines, ch. IV), solved by the Thomas algorithm on the tridiagonal part with the Sherman-Morrison correction
+    for the two corner entries (Press et al., Numerical Recipes, 3rd ed., section 2.7.2, ``cyclic``); the matrix
+    is the same for every curve, so its factors are computed once. Per cell, with t in [0, 1]:
+    y = y_i + C t + (m_i / 2) t^2 + A t^3, A = (m_(i+1) - m_i) / 6, C = y_(i+1) - y_i - (2 m_i + m_(i+1)) / 6.
+
+    Parameters
+    ----------
+    values : ndarray, shape (n + 1, m, 3)
+        cl, cd, cm of m curves at the n + 1 nodes (the last row equal to the first; it is not read).
+    out : ndarray, shape (m, n, 12)
+        Filled with the coefficients in the layout of :class:`~rotornoise.polars.polar.SplineBank`: column
+        ``4 q + p`` holds the coefficient of t^(3 - p) of quantity q.
+    """
+    n = values.shape[0] - 1
+    n_curves = values.shape[1]
+    n_q = values.shape[2]
+    gamma = -4.0  # Numerical Recipes' choice -b_0; corner entries alpha = beta = 1
+    diag = np.full(n, 4.0)
+    diag[0] = 4.0 - gamma
+    diag[n - 1] = 4.0 - 1.0 / gamma
+    c_prime = np.empty(n)  # Thomas forward-sweep factors of the tridiagonal part (sub- and super-diagonal 1)
+    inv = np.empty(n)
+    inv[0] = 1.0 / diag[0]
+    c_prime[0] = inv[0]
+    for i in range(1, n):
+        inv[i] = 1.0 / (diag[i] - c_prime[i - 1])
+        c_prime[i] = inv[i]
+    z = np.zeros(n)  # solution for the correction vector u = (gamma, 0, ..., 0, 1)
+    z[0] = gamma * inv[0]
+    for i in range(1, n):
+        u_i = 1.0 if i == n - 1 else 0.0
+        z[i] = (u_i - z[i - 1]) * inv[i]
+    for i in range(n - 2, -1, -1):
+        z[i] -= c_prime[i] * z[i + 1]
+    z_factor = 1.0 + z[0] + z[n - 1] / gamma
+    x = np.empty(n)
+    for c in range(n_curves):
+        for q in range(n_q):
+            prev = values[n - 1, c, q]
+            y_i = values[0, c, q]
+            for i in range(n):
+                y_next = values[i + 1 if i + 1 < n else 0, c, q]
+                rhs = 6.0 * (y_next - 2.0 * y_i + prev)
+                x[i] = (rhs - (x[i - 1] if i > 0 else 0.0)) * inv[i]
+                prev, y_i = y_i, y_next
+            for i in range(n - 2, -1, -1):
+                x[i] -= c_prime[i] * x[i + 1]
+            fact = (x[0] + x[n - 1] / gamma) / z_factor
+            for i in range(n):
+                x[i] -= fact * z[i]
+            base = 4 * q
+            for i in range(n):
+                j = i + 1 if i + 1 < n else 0
+                m_i, m_next = x[i], x[j]
+                y0, y1 = values[i, c, q], values[j, c, q]
+                out[c, i, base] = (m_next - m_i) / 6.0
+                out[c, i, base + 1] = 0.5 * m_i
+                out[c, i, base + 2] = y1 - y0 - (2.0 * m_i + m_next) / 6.0
+                out[c, i, base + 3] = y0

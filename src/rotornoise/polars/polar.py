@@ -34,7 +34,7 @@ from rotornoise.polars.corrections import (
     lift_linear_region,
     prandtl_glauert_factor,
 )
-from rotornoise.polars.kernels import evaluate_splines
+from rotornoise.polars.kernels import evaluate_splines, periodic_spline
 
 __all__ = ["Polar", "polar_from_tables", "correct_table", "correct_coefficients", "blend_tables", "N_CELLS", "SplineBank"]
 
@@ -43,25 +43,6 @@ log = logging.getLogger(__name__)
 _NO_RE = np.zeros(0)
 N_CELLS = 720  # cells of the angle grid: 0.5 deg over +-180 deg
 _FULL_RANGE_TOL = np.radians(0.5)  # a table reaching +-(180 - this) deg counts as a full +-180 deg table
-
-
-def _periodic_uniform_spline(values: np.ndarray) -> np.ndarray:
-    """Local cubic coefficients, shape (4, n, m) in powers t^3, t^2, t, 1 of t in [0, 1] per cell, of the periodic
-    cubic spline through ``values`` (n + 1, m) at uniform nodes (last row equal to the first).
-
-    With m_i = h^2 y''(x_i), continuity of y' at the nodes gives the circulant system
-    m_(i-1) + 4 m_i + m_(i+1) = 6 (y_(i+1) - 2 y_i + y_(i-1)) (de Boor, A Practical Guide to Splines, ch. IV), whose
-    eigenvalues are 4 + 2 cos(2 pi k / n): solved by FFT for every column at once (the same spline as scipy's
-    ``CubicSpline(bc_type="periodic")``, at round-off). Per cell: y = y_i + C t + (m_i / 2) t^2 + A t^3 with
-    A = (m_(i+1) - m_i) / 6 and C = y_(i+1) - y_i - (2 m_i + m_(i+1)) / 6.
-    """
-    y = values[:-1]
-    n = y.shape[0]
-    rhs = 6.0 * (np.roll(y, -1, axis=0) - 2.0 * y + np.roll(y, 1, axis=0))
-    eig = 4.0 + 2.0 * np.cos(2.0 * np.pi * np.arange(n // 2 + 1) / n)
-    m = np.fft.irfft(np.fft.rfft(rhs, axis=0) / eig[:, None], n=n, axis=0)
-    y_next, m_next = np.roll(y, -1, axis=0), np.roll(m, -1, axis=0)
-    return np.stack([(m_next - m) / 6.0, 0.5 * m, y_next - y - (2.0 * m + m_next) / 6.0, y])
 
 
 @dataclass(frozen=True, eq=False)
@@ -112,14 +93,37 @@ class SplineBank:
             Periodic spline (full +-180 deg polar) or not-a-knot spline (a table range only).
         """
         h = float(alpha_nodes[1] - alpha_nodes[0])
+        values = np.asarray(values, dtype=float)
         if periodic:
-            local = _periodic_uniform_spline(np.asarray(values, dtype=float))
+            curves = cls.periodic(alpha_nodes, values.reshape(values.shape[0], -1, 3)).coefficients  # (k, n, 12)
+            coefficients = curves.transpose(1, 0, 2).reshape(1, curves.shape[1], 4 * values.shape[1])
+            return cls(np.ascontiguousarray(coefficients), np.array([alpha_nodes[0]]), np.array([h]))
         else:
             spline = CubicSpline(alpha_nodes, values, axis=0, bc_type="not-a-knot")
             c = spline.c  # (4, n_cells, 3 k), coefficient of (x - x_i)^(3 - p)
             local = c * (h ** np.arange(3, -1, -1.0))[:, None, None]
         coefficients = np.transpose(local, (1, 2, 0)).reshape(1, local.shape[1], 4 * values.shape[1])
         return cls(np.ascontiguousarray(coefficients), np.array([alpha_nodes[0]]), np.array([h]))
+
+    @classmethod
+    def periodic(cls, alpha_nodes: np.ndarray, values: np.ndarray) -> "SplineBank":
+        """m periodic curves (one per row of the bank) through samples of (cl, cd, cm) at uniform nodes over a
+        full period: the periodic cubic spline of each (scipy's ``CubicSpline(bc_type="periodic")``, at round-off),
+        fitted by the compiled :func:`~rotornoise.polars.kernels.periodic_spline`.
+
+        Parameters
+        ----------
+        alpha_nodes : ndarray, shape (n_cells + 1,)
+            Uniform nodes [rad].
+        values : ndarray, shape (n_cells + 1, m, 3)
+            cl, cd, cm of each curve at the nodes [-]; the last row must equal the first.
+        """
+        values = np.ascontiguousarray(values, dtype=float)
+        n_cells, m = values.shape[0] - 1, values.shape[1]
+        coefficients = np.empty((m, n_cells, 12))
+        periodic_spline(values, coefficients)
+        h = float(alpha_nodes[1] - alpha_nodes[0])
+        return cls(coefficients, np.full(m, float(alpha_nodes[0])), np.full(m, h))
 
     def evaluate(self, curve: np.ndarray, alpha: np.ndarray) -> np.ndarray:
         """(cl, cd, cm) of curves ``curve`` (int array) at angles ``alpha`` [rad] (same shapes): shape (..., 3).
@@ -493,15 +497,8 @@ def polar_from_tables(
         corrected = correct_table(table, mach=mach, corrections=corrections, rotation=rotation, where=where)
         sampled.append(_samples_from_table(corrected, corrections, cd_max, n_cells, where))
     periodic = [p for _, _, p in sampled]
-    if all(periodic):
-        # one spline through all Reynolds numbers' samples (same nodes), reshaped into one curve each
-        values = np.concatenate([v for _, v, _ in sampled], axis=1)
-        joint = SplineBank.from_samples(sampled[0][0], values, periodic=True)
-        coefficients = joint.coefficients.reshape(joint.n_cells, len(sampled), 12).transpose(1, 0, 2)
-        m = len(sampled)
-        bank = SplineBank(
-            np.ascontiguousarray(coefficients), np.repeat(joint.alpha_start, m), np.repeat(joint.alpha_step, m)
-        )
+    if all(periodic):  # one fit for all Reynolds numbers' curves (same nodes)
+        bank = SplineBank.periodic(sampled[0][0], np.stack([v for _, v, _ in sampled], axis=1))
     else:
         bank = SplineBank.stack([SplineBank.from_samples(nodes, v, p) for nodes, v, p in sampled])
     samples = bank.coefficients[:, :, 7]  # cd at each cell's left node

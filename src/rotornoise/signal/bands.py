@@ -261,14 +261,8 @@ def band_levels(spectrum: Spectrum, bands: Bands, method: str = "centre") -> Ban
         weights = np.where((hi[:, None] > b_lo) & (lo[:, None] < b_hi), share, 0.0)
     else:
         raise InputError(f"band-level method must be 'centre' or 'split', got {method!r}")
-    flat = spectrum.msp.reshape(-1, f.size)
-    used = weights.any(axis=1)  # bins in some band: only these contribute (a NaN elsewhere stays out)
-    flat, weights = flat[:, used], weights[used]
-    if np.all(np.isfinite(flat)):
-        msp = flat @ weights
-    else:  # a NaN or inf bin spoils only the bands it belongs to
-        msp = np.stack([flat[:, w > 0] @ w[w > 0] for w in weights.T], axis=-1)
-    msp = msp.reshape(spectrum.msp.shape[:-1] + (len(bands),))
+    flat = spectrum.msp.reshape(-1, f.size)  # finite by Spectrum's contract, so the zero weights add exact zeros
+    msp = (flat @ weights).reshape(spectrum.msp.shape[:-1] + (len(bands),))
     covered = (bands.lower >= lo[0]) & (bands.upper <= hi[-1])
     return BandSpectrum(bands, np.maximum(msp, 0.0), covered)
 

@@ -111,9 +111,17 @@ class SerialMap:
             return [self.objective.evaluate(x) for x in xs]
 
 
+def _evaluate_batch(objective: NoiseObjective, xs) -> list[Evaluation]:
+    """Evaluate several designs in order on one Dask worker (one task for all of them, see :class:`DaskMap`)."""
+    return [_evaluate(objective, x) for x in xs]
+
+
 class DaskMap:
     """Evaluates designs on a ``dask.distributed`` cluster: the objective is sent to every worker once
-    (``scatter(broadcast=True)``), one task per design, results gathered in submission order."""
+    (``scatter(broadcast=True)``); the designs of a call are split into one contiguous batch per worker thread
+    (15 designs on 2 single-threaded workers: 8 and 7), each batch one task pinned to its worker, results gathered
+    in submission order. One task per batch instead of one per design pays the scheduler's per-task cost (on the
+    cores the designs run on) once per worker and generation."""
 
     def __init__(self, client, objective: NoiseObjective):
         self.client = client
@@ -121,9 +129,15 @@ class DaskMap:
 
     def __call__(self, xs) -> list[Evaluation]:
         """Evaluations of the designs ``xs`` on the cluster, in submission order."""
-        futures = [self.client.submit(_evaluate, self._objective, np.asarray(x, dtype=float), pure=False)
-                   for x in xs]
-        return self.client.gather(futures)
+        xs = [np.asarray(x, dtype=float) for x in xs]
+        if not xs:
+            return []
+        slots = [w for w, n in sorted(self.client.nthreads().items()) for _ in range(max(1, int(n)))]
+        batches = [b for b in np.array_split(np.arange(len(xs)), min(len(slots), len(xs)) or 1) if b.size]
+        futures = [self.client.submit(_evaluate_batch, self._objective, [xs[i] for i in b], pure=False,
+                                      workers=[slots[j]] if slots else None, allow_other_workers=True)
+                   for j, b in enumerate(batches)]
+        return [e for part in self.client.gather(futures) for e in part]
 
 
 @contextmanager

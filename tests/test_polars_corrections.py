@@ -17,6 +17,7 @@ from rotornoise.polars.corrections import (
     du_selig_lift_factor,
     eggers_drag,
     extrapolate_360,
+    extrapolate_360_compiled,
     prandtl_glauert,
     prandtl_glauert_factor,
     viterna_corrigan,
@@ -149,3 +150,26 @@ def test_extrapolation_of_several_tables_equals_each_alone():
         alone = extrapolate_360(alpha, cl, cd, cm, outside, 1.3)
         for a, b in zip(alone, stacked):
             np.testing.assert_array_equal(b[j], a)
+
+
+@pytest.mark.parametrize("k", [0.7, 0.0, 1.0])
+def test_compiled_extrapolation_equals_numpy(k):
+    """The compiled extrapolation (polars.kernels.extrapolate_tables, used by the batched element polars) gives
+    extrapolate_360's numbers (the numpy reference of the same equations) to 1e-13, for several tables at once, at
+    angles on every branch of both sides (Viterna to 90 deg, reflected beyond, reversed attached flow near 180 deg,
+    the exact joins, 90 and 180 deg), and the same shapes for a single table."""
+    rng = np.random.default_rng(4)
+    alpha = np.radians(np.arange(-14.0, 17.5, 1.5))
+    cl = 0.2 * rng.normal(size=(5, 1)) + 2 * np.pi * 0.9 * np.sin(alpha)
+    cd = 0.01 + 0.05 * rng.uniform(size=(5, 1)) + 0.05 * alpha**2
+    cm = -0.05 + 0.02 * rng.normal(size=(5, alpha.size))
+    outside = np.concatenate([np.linspace(-np.pi, alpha[0] - 1e-3, 83), np.linspace(alpha[-1] + 1e-3, np.pi, 97),
+                              [np.pi / 2, -np.pi / 2, np.pi - alpha[-1], -np.pi - alpha[0], alpha[0] - 1e-12]])
+    for got, expected in zip(extrapolate_360_compiled(alpha, cl, cd, cm, outside, 1.3, k),
+                             extrapolate_360(alpha, cl, cd, cm, outside, 1.3, k)):
+        assert got.shape == expected.shape == (5, outside.size)
+        np.testing.assert_allclose(got, expected, rtol=0, atol=1e-13 * np.abs(expected).max())
+    single = extrapolate_360_compiled(alpha, cl[0], cd[0], cm[0], outside, 1.3, k)
+    assert single[0].shape == (outside.size,)
+    np.testing.assert_allclose(single[2], extrapolate_360(alpha, cl[0], cd[0], cm[0], outside, 1.3, k)[2], rtol=0,
+                               atol=1e-13)

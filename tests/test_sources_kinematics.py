@@ -97,3 +97,20 @@ def test_hub_placement_points_z_hub_along_axis():
     np.testing.assert_allclose(kin.R[0, 0] @ [0, 0, 1.0], axis / np.linalg.norm(axis), atol=1e-15)
     np.testing.assert_allclose(kin.points([[0, 0, 0]])[0, 0, 0], [1.0, 2.0, 3.0])
     np.testing.assert_allclose(rotation_between([0, 0, 1], [0, 0, -1]) @ [0, 0, 1], [0, 0, -1], atol=1e-15)
+
+
+def test_composition_with_a_single_outer_time_equals_the_outer_repeated():
+    """Kinematics.then with an outer transform given at one time applies it at every time: bitwise the composition
+    with that outer transform repeated at each time; outer kinematics at another number of times is refused."""
+    from rotornoise.errors import InputError
+    from rotornoise.motion import Kinematics
+
+    t = np.linspace(0.0, 0.1, 6)
+    inner = _vehicle().at(t)
+    outer = Rotation([0.2, 0.1, 1.0], PolynomialHistory([0.3, 2.0, -1.0])).at(0.05)
+    repeated = Kinematics(t, np.repeat(outer.R, t.size, axis=1), np.repeat(outer.T, t.size, axis=1))
+    one, many = inner.then(outer), inner.then(repeated)
+    np.testing.assert_array_equal(one.R, many.R)
+    np.testing.assert_array_equal(one.T, many.T)
+    with pytest.raises(InputError, match="cannot compose"):
+        inner.then(_vehicle().at(t[:3]))

@@ -21,6 +21,7 @@ import numpy as np
 from scipy.interpolate import CubicSpline, PPoly
 
 from rotornoise.errors import InputError
+from rotornoise.motion.kernels import compose_derivatives
 
 __all__ = [
     "PolynomialHistory",
@@ -37,6 +38,8 @@ __all__ = [
 ]
 
 N_DERIVATIVES = 3  # position and its first three time derivatives are carried everywhere
+_BINOMIAL = np.array([[comb(k, j) if j <= k else 0 for j in range(N_DERIVATIVES + 1)]
+                      for k in range(N_DERIVATIVES + 1)], dtype=float)  # C(k, j) of Leibniz's rule
 
 
 def _times(t) -> np.ndarray:
@@ -186,16 +189,17 @@ class Kinematics:
 
     def then(self, outer: "Kinematics") -> "Kinematics":
         """The composition ``outer o self`` (apply self, then outer), derivatives by Leibniz's rule:
-        ``(Ro Ri)^(k) = sum_j C(k, j) Ro^(j) Ri^(k-j)``, ``(Ro Ti + To)^(k) = sum_j C(k, j) Ro^(j) Ti^(k-j) + To^(k)``."""
-        R = np.zeros_like(self.R)
-        T = outer.T.copy()
-        RR = outer.R[:, None] @ self.R[None, :]  # (j, m, t, 3, 3): Ro^(j) Ri^(m), all pairs in one call
-        RT = (outer.R[:, None] @ self.T[None, :, :, :, None])[..., 0]  # (j, m, t, 3): Ro^(j) Ti^(m)
-        for k in range(N_DERIVATIVES + 1):
-            for j in range(k + 1):
-                w = comb(k, j)
-                R[k] += w * RR[j, k - j]
-                T[k] += w * RT[j, k - j]
+        ``(Ro Ri)^(k) = sum_j C(k, j) Ro^(j) Ri^(k-j)``, ``(Ro Ti + To)^(k) = sum_j C(k, j) Ro^(j) Ti^(k-j) + To^(k)``
+        (compiled: :func:`rotornoise.motion.kernels.compose_derivatives`)."""
+        n_t = self.R.shape[1]
+        if outer.R.shape[1] not in (1, n_t):
+            raise InputError(f"cannot compose kinematics at {outer.R.shape[1]} times with kinematics at {n_t} times")
+        R_outer = np.broadcast_to(outer.R, self.R.shape)  # a single outer time applies to every time
+        T_outer = np.broadcast_to(outer.T, self.T.shape)
+        R = np.empty_like(self.R)
+        T = np.empty_like(self.T)
+        compose_derivatives(*(np.ascontiguousarray(a, dtype=float) for a in (R_outer, T_outer, self.R, self.T)),
+                            _BINOMIAL, R, T)
         return Kinematics(self.t, R, T)
 
     def points(self, x) -> np.ndarray:

@@ -36,7 +36,7 @@ from rotornoise.polars.corrections import (
     PolarCorrections,
     SectionRotation,
     check_extrapolation_range,
-    extrapolate_360,
+    extrapolate_360_compiled,
 )
 from rotornoise.polars.polar import (
     N_CELLS,
@@ -505,7 +505,7 @@ def _element_banks(element_tables, mach, rotations, corrections, aspect, n_cells
         check_extrapolation_range(alpha, where[0])  # the same angles for every member
         values = np.empty((full.size, len(members), 3))
         values[inside] = _grouped_values(alpha, data, full[inside]).reshape(-1, len(members), 3)
-        beyond = extrapolate_360(alpha, cl, cd, cm, full[~inside], cd_max, corrections.reverse_lift_factor)
+        beyond = extrapolate_360_compiled(alpha, cl, cd, cm, full[~inside], cd_max, corrections.reverse_lift_factor)
         values[~inside] = np.stack(beyond, axis=-1).transpose(1, 0, 2)  # each (members, n_out) -> (n_out, members, 3)
         values[-1] = values[0]
         samples[:, members] = values

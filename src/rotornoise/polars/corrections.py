@@ -25,6 +25,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from rotornoise.errors import InputError, ModelError
+from rotornoise.polars.kernels import extrapolate_tables
 
 __all__ = [
     "PolarCorrections",
@@ -38,6 +39,7 @@ __all__ = [
     "cd_max_from_aspect_ratio",
     "viterna_corrigan",
     "extrapolate_360",
+    "extrapolate_360_compiled",
     "check_extrapolation_range",
     "MIN_TABLE_SPAN",
     "MAX_JOIN_ANGLE",
@@ -483,3 +485,19 @@ def extrapolate_360(alpha_table, cl_table, cd_table, cm_table, alpha, cd_max, re
         cd[..., mask] = cd_side
         cm[..., mask] = cm_fp + (cm_s - cm_fp_s) * blend
     return cl, cd, cm
+
+
+def extrapolate_360_compiled(alpha_table, cl_table, cd_table, cm_table, alpha, cd_max, reverse_lift_factor=0.7):
+    """:func:`extrapolate_360` by the compiled kernel :func:`rotornoise.polars.kernels.extrapolate_tables` (one
+    pass over the angles for all tables; the same equations, equal to round-off), for the batched element polars.
+
+    Parameters and returns as :func:`extrapolate_360`.
+    """
+    alpha = np.asarray(alpha, dtype=float)
+    tables = [np.asarray(v, dtype=float) for v in (cl_table, cd_table, cm_table)]
+    lead = tables[0].shape[:-1]
+    flat = [np.ascontiguousarray(v.reshape(-1, v.shape[-1])) for v in tables]
+    out = [np.empty((flat[0].shape[0], alpha.size)) for _ in range(3)]
+    extrapolate_tables(np.ascontiguousarray(alpha_table, dtype=float), *flat, np.ascontiguousarray(alpha.ravel()),
+                       float(cd_max), float(reverse_lift_factor), *out)
+    return tuple(v.reshape(lead + alpha.shape) for v in out)

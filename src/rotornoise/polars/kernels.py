@@ -1,5 +1,6 @@
-"""Compiled kernels of the polar splines (numba, compiled lazily and cached on disk): their evaluation
-(:func:`evaluate_splines`) and the fit of the periodic cubic splines (:func:`periodic_spline`).
+"""Compiled kernels of the polars (numba, compiled lazily and cached on disk): the evaluation of the polar splines
+(:func:`evaluate_splines`), the fit of the periodic cubic splines (:func:`periodic_spline`) and the post-stall
+extrapolation of several tables with the same angles (:func:`extrapolate_tables`).
 
 One loop over the query points does, per point: wrap the angle to [-pi, pi), find the cell of the uniform
 grid by arithmetic, find the Reynolds-number bracket of the point's group (blade element) and evaluate the two
@@ -10,10 +11,12 @@ A NaN or infinite angle gives NaN coefficients (propagated, never used as an ind
 
 from __future__ import annotations
 
+import math
+
 import numpy as np
 from numba import njit
 
-__all__ = ["evaluate_splines", "periodic_spline"]
+__all__ = ["evaluate_splines", "periodic_spline", "extrapolate_tables"]
 
 
 @njit(cache=True)
@@ -163,3 +166,75 @@ def periodic_spline(values, out):
                 out[c, i, base + 1] = 0.5 * m_i
                 out[c, i, base + 2] = y1 - y0 - (2.0 * m_i + m_next) / 6.0
                 out[c, i, base + 3] = y0
+
+
+@njit(cache=True)
+def extrapolate_tables(alpha_table, cl, cd, cm, alpha, cd_max, k, out_cl, out_cd, out_cm):
+    """Viterna-Corrigan extrapolation of K tables beyond their ends, one pass over the angles: the arithmetic of
+    :func:`rotornoise.polars.corrections.extrapolate_360` (the numpy reference, whose docstring gives the
+    equations and which tests/test_polars_corrections.py compares this kernel to), with the angle's trigonometry
+    computed once for every table.
+
+    Parameters
+    ----------
+    alpha_table : ndarray, shape (n,)
+        Table angles, increasing [rad].
+    cl, cd, cm : ndarray, shape (K, n)
+        Table coefficients [-].
+    alpha : ndarray, shape (p,)
+        Angles beyond the table, within [-pi, pi] [rad] (angles inside the table are skipped).
+    cd_max : float
+        Drag coefficient at 90 deg [-].
+    k : float
+        Scale of the lift reflected beyond 90 deg [-].
+    out_cl, out_cd, out_cm : ndarray, shape (K, p)
+        Filled with the extrapolated coefficients.
+    """
+    n_tables, n = cl.shape
+    half = 0.5 * math.pi
+    two_pi = 2.0 * math.pi
+    cd_rev = np.empty(n_tables)
+    for t in range(n_tables):
+        cd_rev[t] = cd[t].min()
+    for side_index in range(2):
+        side = 1.0 if side_index == 0 else -1.0
+        end = n - 1 if side_index == 0 else 0
+        a_s = alpha_table[end]
+        mag_s = abs(a_s)
+        sin_s, cos_s = math.sin(a_s), math.cos(a_s)
+        for j in range(alpha.size):
+            a = alpha[j]
+            if (side_index == 0 and not a > a_s) or (side_index == 1 and not a < a_s):
+                continue
+            mag = abs(a)
+            folded = a if mag <= half else side * math.pi - a
+            if abs(folded) < mag_s:
+                folded = a_s
+            sin_f, cos_f = math.sin(folded), math.cos(folded)
+            sin_2f = math.sin(2.0 * folded)
+            cos_a, sin_a = math.cos(a), math.sin(a)
+            first = mag <= half
+            reverse_attached = mag >= math.pi - mag_s
+            s = min(max((math.pi - mag) / mag_s, 0.0), 1.0)
+            blend = min(max((half - mag) / (half - mag_s), 0.0), 1.0)
+            for t in range(n_tables):
+                cl_s, cd_s, cm_s = cl[t, end], cd[t, end], cm[t, end]
+                b2 = (cd_s - cd_max * sin_s**2) / cos_s
+                a2 = (cl_s - cd_max * sin_s * cos_s) * sin_s / cos_s**2
+                cd_v = cd_max * sin_f**2 + b2 * cos_f
+                cl_v = (cd_max / 2.0) * sin_2f + a2 * cos_f**2 / sin_f
+                if first:
+                    cl_x = cl_v
+                elif reverse_attached:
+                    cl_x = -k * cl_s * s
+                else:
+                    cl_x = -k * cl_v
+                if first or not reverse_attached:
+                    cd_x = cd_v
+                else:
+                    cd_x = cd_rev[t] + (cd_s - cd_rev[t]) * s**2
+                cm_fp = -(cl_x * cos_a + cd_x * sin_a) * mag / two_pi
+                cm_fp_s = -(cl_s * cos_s + cd_s * sin_s) * mag_s / two_pi
+                out_cl[t, j] = cl_x
+                out_cd[t, j] = cd_x
+                out_cm[t, j] = cm_fp + (cm_s - cm_fp_s) * blend

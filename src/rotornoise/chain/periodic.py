@@ -78,8 +78,14 @@ class RunResult:
     tonal_band_msp: np.ndarray | None
     broadband_band_msp: np.ndarray | None
     total_band_msp_a: np.ndarray
-    summary: dict
     timings: dict = field(default_factory=dict)
+
+    @cached_property
+    def summary(self) -> dict:
+        """The run's scalars and the echo of its inputs (summary.json), computed on first use: an optimiser's
+        objective reads none of it."""
+        bpf = self.case.rotor.rotor.n_blades * self.operating.omega / (2 * np.pi)
+        return _summary(self.case, self.operating, self.loads, bpf, self.timings)
 
     @cached_property
     def broadband_narrow_msp(self) -> np.ndarray | None:
@@ -324,12 +330,11 @@ def predict(case: RotorCase, progress: bool = False) -> RunResult:
         bb_sum = bb_sum_a = np.zeros(n_obs)
     levels.update(oaspl_total_dB=level_db(tonal_sum + bb_sum), oaspl_total_dBA=level_db(tonal_sum_a + bb_sum_a))
 
-    summary = _summary(case, op, loads, bpf, timings)
     return RunResult(
         case=case, stations=stations, operating=op, loads=loads, observers=observers, bands=bands, tonal=tonal,
         broadband=broadband, levels=levels, harmonics=harm, narrowband_frequency=frequency, tonal_narrow_msp=tonal_narrow,
         tonal_band_msp=tonal_band, broadband_band_msp=bb_band,
-        total_band_msp_a=tonal_band_a + bb_band_a, summary=summary, timings=timings,
+        total_band_msp_a=tonal_band_a + bb_band_a, timings=timings,
     )
 
 

@@ -460,23 +460,25 @@ def _element_banks(element_tables, mach, rotations, corrections, aspect, n_cells
     full = np.linspace(-np.pi, np.pi, n_cells + 1)
     cd_max = corrections.resolved_cd_max(aspect) if corrections.viterna else 0.0
     entries, reynolds, table_mach = [], [], []  # entries: (element, table, name for messages)
+    def element_name(i):
+        return f"element {i} (r = {stations.r[i]:.4g} m)"
+
     for i, tables in enumerate(element_tables):
-        name = f"element {i} (r = {stations.r[i]:.4g} m)"
         if not tables:
-            raise InputError(f"polar {name!r}: no tables given")
+            raise InputError(f"polar {element_name(i)!r}: no tables given")
         if len(tables) > 1 and any(t.reynolds is None for t in tables):
             missing = [t.name for t in tables if t.reynolds is None]
             raise InputError(f"tables {missing} have no Reynolds number; it is needed to combine several tables")
         tables = sorted(tables, key=lambda t: t.reynolds or 0.0)
         re = np.array([np.nan if t.reynolds is None else float(t.reynolds) for t in tables])
         if re.size > 1 and np.any(np.diff(re) <= 0):
-            raise InputError(f"polar {name!r}: the tables' Reynolds numbers must differ, got {re.tolist()}")
+            raise InputError(f"polar {element_name(i)!r}: the tables' Reynolds numbers must differ, got {re.tolist()}")
         reynolds.append(re)
         table_mach.append(float(tables[0].mach))
         for t in tables:
             if not (_is_full_range(t.alpha) or corrections.viterna):
                 return None, None, None
-            entries.append((i, t, t.name or name))
+            entries.append((i, t, t.name or element_name(i)))
     groups: dict = {}
     for q, (_, t, _) in enumerate(entries):
         groups.setdefault(t.alpha.tobytes(), []).append(q)
@@ -510,13 +512,10 @@ def _element_banks(element_tables, mach, rotations, corrections, aspect, n_cells
         values[-1] = values[0]
         samples[:, members] = values
     bank = SplineBank.periodic(full, samples)
-    coefficients = bank.coefficients
-    start = 0
-    for i, re in enumerate(reynolds):
-        if np.any(coefficients[start:start + re.size, :, 7] < 0):
-            name = f"element {i} (r = {stations.r[i]:.4g} m)"
-            raise ModelError(f"polar {name!r}: negative drag after the corrections", inputs={"drag_limit": "raise it", "blade": "check its polar tables"})
-        start += re.size
+    negative = np.any(bank.coefficients[:, :, 7] < 0, axis=1)  # cd at each cell's left node, per curve
+    if np.any(negative):
+        i = entries[int(np.argmax(negative))][0]
+        raise ModelError(f"polar {element_name(i)!r}: negative drag after the corrections", inputs={"drag_limit": "raise it", "blade": "check its polar tables"})
     n_re = {re.size for re in reynolds}
     if len(n_re) != 1:
         return None, None, None

@@ -104,7 +104,7 @@ def loss_factor(r, phi, n_blades: int, r_hub: float, r_tip: float, params: LossP
             s = np.maximum(sphi, np.sin(params.hub_min_angle))
             base = np.maximum((r / r_hub) ** h1 - 1.0, 0.0)
             F = F * _prandtl(0.5 * n_blades * base**h2 / s**h3)
-    return np.maximum(np.nan_to_num(F, nan=1.0), F_FLOOR)
+    return np.maximum(np.where(np.isnan(F), 1.0, F), F_FLOOR)  # F is in [0, 1] or NaN (0/0 at the ends): NaN -> 1
 
 
 def buhl_axial_induction(k, F):

@@ -169,13 +169,16 @@ def section_coefficients(polars, alpha, W0, chord, atmosphere: Atmosphere):
     Returns (cl, cd, Re, Mach), each of the broadcast shape; axis 0 is the element index.
     """
     shape = np.broadcast_shapes(np.shape(alpha), np.shape(W0), np.shape(chord))
-    alpha = np.broadcast_to(wrap_angle(alpha), shape)
-    Re = np.broadcast_to(atmosphere.density * W0 * chord / atmosphere.dynamic_viscosity, shape)
-    Mach = np.broadcast_to(W0 / atmosphere.speed_of_sound, shape)
+
+    def full(x):  # broadcast only what is not of the full shape already (the solver's per-element calls)
+        x = np.asarray(x, dtype=float)
+        return x if x.shape == shape else np.broadcast_to(x, shape)
+
+    alpha = full(wrap_angle(alpha))
+    Re = full(atmosphere.density * W0 * chord / atmosphere.dynamic_viscosity)
+    Mach = full(W0 / atmosphere.speed_of_sound)
     cl, cd, _ = polars.coefficients(alpha, Re, Mach)
-    cl = np.broadcast_to(np.asarray(cl, dtype=float), shape)
-    cd = np.broadcast_to(np.asarray(cd, dtype=float), shape)
-    return cl, cd, Re, Mach
+    return full(cl), full(cd), Re, Mach
 
 
 def describe_elements(blade: BladeElements, mask) -> str:

@@ -248,7 +248,7 @@ def lift_linear_region(alpha, cl, linear_range, where="polar"):
     return slope, -intercept / slope
 
 
-def du_selig_lift_factor(rotation: SectionRotation, cl_alpha: float, a=1.0, b=1.0, d=1.0) -> float:
+def du_selig_lift_factor(rotation, cl_alpha, a=1.0, b=1.0, d=1.0):
     """Du-Selig stall-delay factor f_l (Du & Selig 1998, lift factor).
 
     f_l = 1/(cl_alpha) [1.6 (c/r)/0.1267 (a - (c/r)^(d R / (Lambda r))) / (b + (c/r)^(d R / (Lambda r))) - 1]
@@ -259,18 +259,23 @@ def du_selig_lift_factor(rotation: SectionRotation, cl_alpha: float, a=1.0, b=1.
 
     Parameters
     ----------
-    rotation : SectionRotation
-        r/R, c/r and Lambda of the section.
-    cl_alpha : float
-        Lift slope [1/rad].
+    rotation : SectionRotation or sequence of SectionRotation
+        r/R, c/r and Lambda of the section (of each of k sections).
+    cl_alpha : float or ndarray, shape (k,)
+        Lift slope [1/rad] (one per section).
     a, b, d : float
         Du and Selig's empirical constants [-].
+
+    Returns
+    -------
+    float, or ndarray of shape (k,) for a sequence of sections
     """
-    c_r = rotation.c_over_r
-    exponent = d / (rotation.speed_ratio * rotation.r_over_R)
+    sections = [rotation] if isinstance(rotation, SectionRotation) else list(rotation)
+    c_r = np.array([s.c_over_r for s in sections])
+    exponent = d / (np.array([s.speed_ratio for s in sections]) * np.array([s.r_over_R for s in sections]))
     power = c_r**exponent
-    f = (1.6 * c_r / 0.1267 * (a - power) / (b + power) - 1.0) / cl_alpha
-    return float(np.clip(f, 0.0, 1.0))
+    f = np.clip((1.6 * c_r / 0.1267 * (a - power) / (b + power) - 1.0) / np.asarray(cl_alpha, dtype=float), 0.0, 1.0)
+    return float(f[0]) if isinstance(rotation, SectionRotation) else f
 
 
 def du_selig_lift(alpha, cl, cl_alpha, alpha0, f_l, taper_start=np.radians(30.0)):

@@ -238,9 +238,9 @@ def correct_coefficients(alpha, cl, cd, *, mach, table_mach, corrections: PolarC
     cl = np.asarray(cl, dtype=float)
     cd = np.asarray(cd, dtype=float)
     if corrections.compressibility:
-        for m, name in zip(np.atleast_1d(mach), where):
-            if m > MACH_PG_WARN:
-                log.warning("%s: Mach %.3g is beyond Prandtl-Glauert's usual validity (M < %.1f)", name, m, MACH_PG_WARN)
+        for i in np.flatnonzero(np.asarray(mach) > MACH_PG_WARN):
+            log.warning("%s: Mach %.3g is beyond Prandtl-Glauert's usual validity (M < %.1f)", where[i], mach[i],
+                        MACH_PG_WARN)
         cl = cl * prandtl_glauert_factor(mach, table_mach)[:, None]
     if corrections.rotational:
         missing = [name for r, name in zip(rotations, where) if r is None]
@@ -251,7 +251,7 @@ def correct_coefficients(alpha, cl, cd, *, mach, table_mach, corrections: PolarC
                 source=missing[0],
             )
         cl_alpha, alpha0 = lift_linear_region(alpha, cl, corrections.linear_range, where)
-        f_l = np.array([du_selig_lift_factor(r, float(a)) for r, a in zip(rotations, cl_alpha)])
+        f_l = du_selig_lift_factor(list(rotations), cl_alpha)
         cl_3d = du_selig_lift(alpha, cl, cl_alpha[:, None], alpha0[:, None], f_l[:, None],
                               corrections.rotational_taper_start)
         cd = eggers_drag(alpha, cd, cl_3d - cl)

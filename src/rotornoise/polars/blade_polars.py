@@ -218,7 +218,10 @@ class BladePolars:
         if mach is not None:
             arrays.append(self._leading(mach, ndim, "mach"))
         group = np.arange(self.n_elements, dtype=np.intp).reshape((self.n_elements,) + (1,) * (ndim - 1))
-        arrays = np.broadcast_arrays(group, *arrays)
+        if ndim > 1 or any(a.shape != group.shape for a in arrays):  # one value per element needs no broadcast
+            arrays = np.broadcast_arrays(group, *arrays)
+        else:
+            arrays = [group, *arrays]
         shape = arrays[0].shape
         alpha_flat = arrays[1].ravel()
         if self.n_reynolds > 1:

@@ -259,3 +259,22 @@ def test_quiet_optimize_on_dask_prints_nothing(tmp_path):
                          timeout=600)
     assert run.returncode == 0, run.stderr[-2000:]
     assert run.stderr == ""
+
+
+def test_dask_map_batches_keep_the_design_order(case):
+    """DaskMap sends one batch per worker (5 designs on 2 workers: 3 + 2) and hands the evaluations back in the
+    order of the designs, each equal to evaluating that design in this process (bitwise energies and loads)."""
+    from distributed import Client, LocalCluster
+
+    from rotornoise.studies.objective import build_objective
+    from rotornoise.studies.optimize import DaskMap
+
+    objective, _ = build_objective(case, parse_optimization_config(CHEAP))
+    lo, hi = np.array(objective.space.bounds).T
+    xs = [lo + (hi - lo) * u for u in np.random.default_rng(2).random((5, lo.size))]
+    with LocalCluster(n_workers=2, threads_per_worker=1, processes=False, dashboard_address=None) as cluster, \
+            Client(cluster) as client:
+        got = DaskMap(client, objective)(xs)
+    expected = [objective.evaluate(x) for x in xs]
+    assert [g.x for g in got] == [e.x for e in expected]
+    assert [(g.energy, g.thrust, g.power) for g in got] == [(e.energy, e.thrust, e.power) for e in expected]

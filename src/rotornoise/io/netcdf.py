@@ -40,7 +40,8 @@ class NetcdfVariable:
             else np.asarray(self.values)
         if values.ndim != len(dims):
             raise ModelError(f"netCDF variable with dimensions {dims} has {values.ndim}-dimensional values "
-                             f"(shape {tuple(values.shape)})")
+                             f"(shape {tuple(values.shape)})",
+                             internal="the writers build each dataset from arrays of one run; no input reaches this")
         object.__setattr__(self, "dims", dims)
         object.__setattr__(self, "values", values)
         object.__setattr__(self, "attrs", dict(self.attrs))
@@ -66,13 +67,15 @@ class NetcdfDataset:
         variables = {str(k): _variable(v) for k, v in self.variables.items()}
         missing = set(self.coord_names) - set(variables)
         if missing:
-            raise ModelError(f"netCDF coordinates {sorted(missing)} are not variables of the dataset")
+            raise ModelError(f"netCDF coordinates {sorted(missing)} are not variables of the dataset",
+                             internal="the writers build each dataset from arrays of one run; no input reaches this")
         sizes: dict[str, int] = {}
         for name, var in variables.items():
             for dim, n in zip(var.dims, var.values.shape):
                 if sizes.setdefault(dim, int(n)) != int(n):
                     raise ModelError(f"netCDF variable {name!r}: dimension {dim!r} has length {n}, another "
-                                     f"variable gives it {sizes[dim]}")
+                                     f"variable gives it {sizes[dim]}",
+                                     internal="the writers build each dataset from arrays of one run; no input reaches this")
         object.__setattr__(self, "variables", variables)
         object.__setattr__(self, "coord_names", frozenset(self.coord_names))
         object.__setattr__(self, "attrs", dict(self.attrs))
@@ -86,7 +89,8 @@ class NetcdfDataset:
         data_vars, coords = dict(data_vars or {}), dict(coords or {})
         both = set(data_vars) & set(coords)
         if both:
-            raise ModelError(f"netCDF names {sorted(both)} are both data variables and coordinates")
+            raise ModelError(f"netCDF names {sorted(both)} are both data variables and coordinates",
+                             internal="the writers build each dataset from arrays of one run; no input reaches this")
         return cls({**data_vars, **coords}, frozenset(coords), dict(attrs or {}))
 
     @property
@@ -115,7 +119,8 @@ class NetcdfDataset:
         variable_attrs = dict(variable_attrs or {})
         unknown = set(variable_attrs) - set(self.variables)
         if unknown:
-            raise ModelError(f"netCDF variables {sorted(unknown)} are not in the dataset")
+            raise ModelError(f"netCDF variables {sorted(unknown)} are not in the dataset",
+                             internal="the writers build each dataset from arrays of one run; no input reaches this")
         variables = {name: dataclasses.replace(var, attrs={**var.attrs, **variable_attrs[name]})
                      if name in variable_attrs else var for name, var in self.variables.items()}
         return NetcdfDataset(variables, self.coord_names, {**self.attrs, **dict(attrs or {})})

@@ -124,3 +124,16 @@ max_frequency_Hz = 3000
     run = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True, env=env)
     assert run.stdout.strip().splitlines()[-1] == "0 False", run.stderr
     assert len(list((out / "plots").glob("*.png"))) == 6
+
+
+def test_the_figures_process_imports_no_physics():
+    """What the figures' process imports (run_plots.prepare, the atomic writers) pulls in neither scipy nor numba:
+    their imports would cost it a second before its first figure."""
+    import subprocess
+
+    code = ("import sys\nimport rotornoise.outputs.run_plots as rp\nrp.prepare()\n"
+            "from rotornoise.io.outputs import atomic_path\n"
+            "print(sorted(m for m in ('scipy', 'numba', 'pandas', 'xarray') if m in sys.modules))")
+    run = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True,
+                         env={**os.environ, "MPLBACKEND": "Agg"})
+    assert run.stdout.strip() == "[]", run.stderr

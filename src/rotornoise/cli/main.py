@@ -18,7 +18,7 @@ from rotornoise import __version__
 from rotornoise.errors import INPUTS, InputError, ModelError
 from rotornoise.logs import OnceFilter
 
-__all__ = ["main", "build_parser"]
+__all__ = ["main", "console", "build_parser"]
 
 # subcommand modules, each with register(subparsers) and run(args) -> int
 SUBCOMMANDS = ("run", "polar", "bpm", "measure", "validate", "compare", "sweep", "optimize")
@@ -147,5 +147,17 @@ def main(argv=None) -> int:
         _HANDLER[0].removeFilter(once)
 
 
+def console() -> int:
+    """The ``rotornoise`` console script: :func:`main`, then the process's objects frozen for the garbage collector
+    (``gc.freeze``) so that the interpreter's exit does not walk the whole heap once more (about 0.4 s after a
+    run: scipy's, numba's and the results' objects). Files are closed and flushed by then; only the last
+    collection is skipped."""
+    code = main()
+    import gc
+
+    gc.freeze()
+    return code
+
+
 if __name__ == "__main__":
-    sys.exit(main())
+    sys.exit(console())

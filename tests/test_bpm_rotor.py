@@ -228,3 +228,21 @@ def test_observer_on_a_blade_element_is_a_model_error():
     geom = _rotor(n=6)
     with pytest.raises(ModelError):
         _run(geom, [[geom["r"][2], 0.0, 0.0]])
+
+
+def test_observer_blocks_on_threads_equal_one_block(monkeypatch):
+    """Observer blocks computed on two threads at once give the numbers of one block on one thread, bit for bit
+    (each observer's levels depend on it alone), in the observers' order."""
+    import rotornoise.acoustics.bpm.rotor as bpm_rotor
+
+    geom = _rotor()
+    a = np.radians(np.linspace(-80.0, 80.0, 9))
+    observers = 1.9 * np.column_stack([np.cos(a), np.zeros_like(a), np.sin(a)])
+    monkeypatch.setattr(bpm_rotor, "block_threads", lambda: 1)
+    one = _run(geom, observers)
+    monkeypatch.setattr(bpm_rotor, "block_threads", lambda: 2)
+    monkeypatch.setattr(bpm_rotor, "MAX_BLOCK_VALUES", 12 * 16 * 34 * 2 * 2)  # two observers a block: 5 blocks
+    monkeypatch.setattr(bpm_rotor, "SERIAL_BELOW", 0)
+    two = _run(geom, observers)
+    for name in ("mean_square", *(m for m in bpm_rotor.MECHANISMS if getattr(one, m) is not None)):
+        assert np.array_equal(getattr(one, name), getattr(two, name)), name

@@ -21,7 +21,7 @@ from numba import njit
 __all__ = ["blended_shape", "bluntness_shape", "revolution_sum"]
 
 
-@njit(cache=True, inline="always")
+@njit(cache=True, nogil=True, inline="always")
 def _branch(a, top, a_1, l_0, l_1, a_2, c_3, c_2, c_1, c_0):
     # Eqs. (35), (36), (41), (42): a < a_1 peak branch, a <= a_2 line, above the cubic.
     if a < a_1:
@@ -31,7 +31,7 @@ def _branch(a, top, a_1, l_0, l_1, a_2, c_3, c_2, c_1, c_0):
     return ((a * c_3 + c_2) * a + c_1) * a + c_0
 
 
-@njit(cache=True)
+@njit(cache=True, nogil=True)
 def _blended_shape(x, ratio, peak, lo, hi, out):
     # out = S_min(|x|) + R (S_max(|x|) - S_min(|x|)) with the shared peak branch sqrt(p_0 - 886.788 a^2) - p_1.
     n0, n1, n2, n3 = x.shape
@@ -46,7 +46,7 @@ def _blended_shape(x, ratio, peak, lo, hi, out):
                     out[i, j, k, m] = s_lo + ratio[i, j, k, m] * (s_hi - s_lo)
 
 
-@njit(cache=True, inline="always")
+@njit(cache=True, nogil=True, inline="always")
 def _g5_14(eta, mu, m, eta_0, k):
     # Eq. (76): the Psi = 14 deg shape in its four ranges of eta.
     if eta < eta_0:
@@ -58,7 +58,7 @@ def _g5_14(eta, mu, m, eta_0, k):
     return -155.543 * eta + 4.375
 
 
-@njit(cache=True)
+@njit(cache=True, nogil=True)
 def _bluntness_shape(eta, mu_0, m_0, e_0, k_0, mu_14, m_14, e_14, k_14, psi_deg, cap, out):
     # Eq. (75) between the Psi = 0 (modified ratio, Eq. (82)) and Psi = 14 deg curves, with the Appendix D limits
     # G_5 <= 0 and G_5 <= the 14-deg curve at h/delta*_avg = 0.25 (``cap``: its mu, m, eta_0, k).
@@ -74,7 +74,7 @@ def _bluntness_shape(eta, mu_0, m_0, e_0, k_0, mu_14, m_14, e_14, k_14, psi_deg,
                     out[i, j, k, m] = min(g, _g5_14(e, cap[0], cap[1], cap[2], cap[3]))
 
 
-@njit(cache=True)
+@njit(cache=True, nogil=True)
 def _revolution_sum(level_db, weight, out):
     # out[o, f] = sum_e sum_n weight[e, o, n] 10^(level_db[e, o, n, f] / 10), one pass, no 4-D temporary.
     n_e, n_o, n_n, n_f = level_db.shape

@@ -23,7 +23,9 @@ blade at the outermost element.
 
 The model choices are a :class:`BroadbandSettings`, the blade-element state an :class:`ElementFlow`. The
 observers are evaluated in blocks (:data:`MAX_BLOCK_VALUES` element x observer x azimuth x band values per
-array), so memory stays bounded for any number of observers; blocks are independent and give the same numbers.
+array), so memory stays bounded for any number of observers; blocks are independent and give the same numbers,
+so they are computed on :func:`block_threads` threads at once (numba's thread count: all cores in a run, one in a
+Dask worker).
 """
 
 from __future__ import annotations
@@ -49,12 +51,21 @@ from .settings import BroadbandSettings, ElementFlow
 from .tblte import alpha_star_0_deg
 from .tip import alpha_tip_prime_deg, tip_log
 
-__all__ = ["BroadbandResult", "rotor_broadband", "MAX_BLOCK_VALUES"]
+__all__ = ["BroadbandResult", "rotor_broadband", "MAX_BLOCK_VALUES", "block_threads"]
 
 log = logging.getLogger(__name__)
 
 SUBSONIC = {"rotor_speed": "lower it", "flight_speed": "lower it", "broadband": "set it to false"}  # BPM's Mach limits
 MAX_BLOCK_VALUES = 2**20  # element x observer x azimuth x band values per array of one observer block (8 MiB)
+SERIAL_BELOW = 2**18  # values of all observers below which one thread computes them (an optimiser's evaluation)
+
+
+def block_threads() -> int:
+    """Threads that compute observer blocks at once: numba's current thread count (``numba.set_num_threads``;
+    the optimiser's Dask workers run with one)."""
+    import numba
+
+    return max(1, int(numba.get_num_threads()))
 
 
 @dataclass(frozen=True)
@@ -199,10 +210,22 @@ def rotor_broadband(flow: ElementFlow, observers, settings: BroadbandSettings = 
 
     rotating = omega > 0.0
     n_psi = settings.n_azimuth if rotating else int(n_blades)
-    block = max(1, MAX_BLOCK_VALUES // (flow.n * n_psi * fc.size))
-    parts = [_observer_block(flow, settings, obs[i:i + block], fc, M, bl, tripped, h, n_blades=int(n_blades),
-                             omega=float(omega), s=float(rotation_sign), c0=c0, nu=nu, V=V, alpha_tip=alpha_tip)
-             for i in range(0, obs.shape[0], block)]
+    threads = block_threads() if obs.shape[0] * flow.n * n_psi * fc.size >= SERIAL_BELOW else 1
+    block = max(1, MAX_BLOCK_VALUES // (flow.n * n_psi * fc.size * threads))  # memory bounded for all threads
+    block = min(block, -(-obs.shape[0] // threads))  # every thread gets observers
+
+    def one(i):
+        return _observer_block(flow, settings, obs[i:i + block], fc, M, bl, tripped, h, n_blades=int(n_blades),
+                               omega=float(omega), s=float(rotation_sign), c0=c0, nu=nu, V=V, alpha_tip=alpha_tip)
+
+    starts = range(0, obs.shape[0], block)
+    if threads > 1 and len(starts) > 1:
+        from concurrent.futures import ThreadPoolExecutor
+
+        with ThreadPoolExecutor(threads) as pool:  # numpy's loops and the nogil kernels release the GIL
+            parts = list(pool.map(one, starts))
+    else:
+        parts = [one(i) for i in starts]
     out = {name: None if parts[0][name] is None else np.concatenate([p[name] for p in parts])
            for name in MECHANISMS}
     total = sum(v for v in out.values() if v is not None)

@@ -313,3 +313,17 @@ def test_xfoil_converges_on_the_thin_apc_section(xfoil, shared_data, tmp_path, m
     again = computed_tables(source, contour, [reynolds], cache=PolarCache())[0]
     np.testing.assert_allclose(again.unconverged, first.unconverged, rtol=1e-9)
     np.testing.assert_allclose(first.unconverged, result.dropped, rtol=1e-9)
+
+
+def test_the_cache_key_names_the_installed_neuralfoil_without_importing_it():
+    """A run whose NeuralFoil tables are all cached never imports NeuralFoil (it imports aerosandbox, about a
+    second): the key's version is the installed distribution's, the same string as ``neuralfoil.__version__``."""
+    import subprocess
+    import sys
+
+    code = ("import sys\nfrom rotornoise.polars.sources import NeuralFoilSource\n"
+            "print(NeuralFoilSource().key_fields()['version'], 'neuralfoil' in sys.modules)")
+    out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True).stdout.split()
+    import neuralfoil
+
+    assert out == [neuralfoil.__version__, "False"]

@@ -32,6 +32,17 @@ NEURALFOIL_MODEL_SIZES = ("xxsmall", "xsmall", "small", "medium", "large", "xlar
 LOW_CONFIDENCE = 0.5  # NeuralFoil analysis confidence below which a warning is logged
 
 
+
+def _installed_version(package: str) -> str:
+    """The installed version of ``package`` from its metadata, without importing it (NeuralFoil imports
+    aerosandbox: 0.9 s that a run whose tables are all cached does not need); "unknown" when not installed."""
+    from importlib.metadata import PackageNotFoundError, version
+
+    try:
+        return version(package)
+    except PackageNotFoundError:
+        return "unknown"
+
 @dataclass(frozen=True)
 class NeuralFoilSource:
     """NeuralFoil (P. Sharpe, 2024; pip ``neuralfoil``) polars.
@@ -78,9 +89,7 @@ class NeuralFoilSource:
 
     def key_fields(self) -> dict:
         """What determines a table besides contour and Reynolds number (cache key)."""
-        import neuralfoil
-
-        return dict(asdict(self), version=getattr(neuralfoil, "__version__", "unknown"), alpha=self.angles())
+        return dict(asdict(self), version=_installed_version("neuralfoil"), alpha=self.angles())
 
     def compute(self, contour: Contour, reynolds: Sequence[float], where: str) -> list[PolarTable]:
         """Tables of ``contour`` at each Reynolds number, in one vectorised network evaluation."""

@@ -16,6 +16,31 @@ def shared_data() -> Path:
     return SHARED
 
 
+@pytest.fixture
+def small_steady_case(shared_data, tmp_path) -> Path:
+    """A cheap steady case file: the DJI 9443 rotor with 10 elements and tabulated polars at 5400 rpm, three
+    microphones on a 1.905 m arc, 36 steps per revolution, spectra to 3 kHz (a whole ``rotornoise run`` in about
+    a second)."""
+    case = tmp_path / "small.toml"
+    case.write_text(f"""name = "small"
+[rotor]
+file = "{(shared_data / 'dji9443' / 'DJI9443.csv').as_posix()}"
+elements = 10
+[airfoils]
+polars = "files"
+[operating]
+rpm = 5400
+[observers]
+type = "arc"
+radius_m = 1.905
+angles_deg = [-45.0, 0.0, 30.0]
+[acoustics]
+steps_per_revolution = 36
+max_frequency_Hz = 3000
+""")
+    return case
+
+
 @pytest.fixture(autouse=True)
 def _isolated_cache(tmp_path_factory, monkeypatch):
     """Computed-polar cache in a per-session temporary folder, never the user's cache."""

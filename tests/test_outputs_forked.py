@@ -94,28 +94,12 @@ def test_standing_by_does_nothing_when_writers_are_serial(monkeypatch):
     assert pid == os.getpid() and prepared == []
 
 
-def test_rotornoise_run_draws_its_figures_in_the_standby_child(shared_data, tmp_path):
+def test_rotornoise_run_draws_its_figures_in_the_standby_child(small_steady_case, tmp_path):
     """``rotornoise run`` of a steady case forks the figures' process before the run: the PNGs are written, and
     the command's own process never imports matplotlib (the standby child took the figures)."""
     import subprocess
 
-    case = tmp_path / "small.toml"
-    case.write_text(f"""name = "small"
-[rotor]
-file = "{(shared_data / 'dji9443' / 'DJI9443.csv').as_posix()}"
-elements = 10
-[airfoils]
-polars = "files"
-[operating]
-rpm = 5400
-[observers]
-type = "arc"
-radius_m = 1.905
-angles_deg = [-45.0, 0.0, 30.0]
-[acoustics]
-steps_per_revolution = 36
-max_frequency_Hz = 3000
-""")
+    case = small_steady_case
     out = tmp_path / "out"
     code = ("import sys\nfrom rotornoise.cli.main import main\n"
             f"code = main(['--quiet', 'run', {str(case)!r}, '--out', {str(out)!r}])\n"

@@ -191,31 +191,14 @@ def test_library_datasets_equal_the_files(written):
                 assert {k: v for k, v in ds[var].attrs.items()} == dict(f[var].attrs), var
 
 
-def test_a_steady_run_imports_no_pandas_xarray_or_dask(shared_data, tmp_path):
+def test_a_steady_run_imports_no_pandas_xarray_or_dask(small_steady_case, tmp_path):
     """``rotornoise run --no-plots`` of a steady case with every table and both netCDF files imports neither pandas
     nor xarray nor dask (about 0.6 s of start-up; issue 14): the writers format and write the files themselves."""
     import subprocess
     import sys
 
-    case = tmp_path / "small.toml"
-    case.write_text(f"""name = "small"
-[rotor]
-file = "{(shared_data / 'dji9443' / 'DJI9443.csv').as_posix()}"
-elements = 10
-[airfoils]
-polars = "files"
-[operating]
-rpm = 5400
-[observers]
-type = "arc"
-radius_m = 1.905
-angles_deg = [-45.0, 0.0, 30.0]
-[acoustics]
-steps_per_revolution = 36
-max_frequency_Hz = 3000
-[output]
-narrowband = true
-""")
+    case = small_steady_case
+    case.write_text(case.read_text() + "[output]\nnarrowband = true\n")
     out = tmp_path / "out"
     code = ("import sys\nfrom rotornoise.cli.main import main\n"
             f"code = main(['--quiet', 'run', {str(case)!r}, '--out', {str(out)!r}, '--no-plots'])\n"

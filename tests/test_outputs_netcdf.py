@@ -23,6 +23,20 @@ def written(shared_data, tmp_path_factory):
     return result, out
 
 
+
+def _read_as_xarray_wrote(path, ds, tmp_path):
+    """Open ``path`` with the h5netcdf and the netCDF4 engines; each must be identical to the file xarray's own
+    ``to_netcdf`` writes of ``ds``. Yields each opened dataset (loaded) for further checks."""
+    reference = tmp_path / "xarray.nc"
+    ds.to_netcdf(reference, engine="h5netcdf")
+    with xr.open_dataset(reference, engine="h5netcdf") as expected:
+        expected = expected.load()
+    for engine in ("h5netcdf", "netcdf4"):
+        with xr.open_dataset(path, engine=engine) as got:
+            got = got.load()
+        xr.testing.assert_identical(got, expected)
+        yield got
+
 def test_every_variable_has_units_and_the_axes_are_found(written):
     import cf_xarray  # noqa: F401  (registers the .cf accessor)
 
@@ -89,12 +103,8 @@ def test_direct_netcdf_writer_equals_xarrays(tmp_path):
                 "x": ("observer", [1.0, 2.0], {"units": "m"})},
         attrs={"Conventions": "CF-1.10", "version": 3, "range": [1.0, 2.0]})
     write_netcdf(tmp_path / "direct.nc", ds)
-    ds.to_netcdf(tmp_path / "xarray.nc", engine="h5netcdf")
-    with xr.open_dataset(tmp_path / "xarray.nc", engine="h5netcdf") as expected:
-        for engine in ("h5netcdf", "netcdf4"):
-            with xr.open_dataset(tmp_path / "direct.nc", engine=engine) as got:
-                xr.testing.assert_identical(got.load(), expected.load())
-                assert got["p"].encoding["coordinates"] == "x"
+    for got in _read_as_xarray_wrote(tmp_path / "direct.nc", ds, tmp_path):
+        assert got["p"].encoding["coordinates"] == "x"
 
 
 def test_netcdf_writer_imports_no_distributed(tmp_path):
@@ -135,14 +145,10 @@ def test_neutral_dataset_writes_what_xarray_writes(tmp_path):
     neutral = NetcdfDataset.build({k: spec[k] for k in ds.data_vars}, {k: spec[k] for k in ds.coords},
                                   dict(ds.attrs))
     write_netcdf(tmp_path / "neutral.nc", neutral)
-    ds.to_netcdf(tmp_path / "xarray.nc", engine="h5netcdf")
-    with xr.open_dataset(tmp_path / "xarray.nc", engine="h5netcdf") as expected:
-        for engine in ("h5netcdf", "netcdf4"):
-            with xr.open_dataset(tmp_path / "neutral.nc", engine=engine) as got:
-                xr.testing.assert_identical(got.load(), expected.load())
-                assert got["p"].encoding["coordinates"] == "reception_time x"
-                assert got["count"].encoding["coordinates"] == "x"
-                assert got["p32"].dtype == np.float32
+    for got in _read_as_xarray_wrote(tmp_path / "neutral.nc", ds, tmp_path):
+        assert got["p"].encoding["coordinates"] == "reception_time x"
+        assert got["count"].encoding["coordinates"] == "x"
+        assert got["p32"].dtype == np.float32
     xr.testing.assert_identical(neutral.to_xarray(), ds)
     xr.testing.assert_identical(NetcdfDataset.from_xarray(ds).to_xarray(), ds)
 

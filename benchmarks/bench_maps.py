@@ -3,7 +3,7 @@ duration, 1 vs 2 workers, peak memory per worker, for the quadcopter of examples
 32 steps per revolution, 0.5 s windows, hard ground) flying shortened versions of the footprint pass.
 
     PYTHONPATH=src python benchmarks/bench_maps.py [--durations 1.5 3] [--observers 4 16] [--workers 2]
-        [--speedup-observers 32] [--skip-fit] [--spheres N [--direct-observers 2]]
+        [--speedup-observers 32] [--skip-fit] [--spheres N [--direct-observers 2] [--cli]]
 
 Fits ``t = a T + b n T`` (``T`` flight seconds, ``n`` observers): ``a`` the per-second cost of building the
 sources (shared by the observers of a chunk), ``b`` the cost per observer-second. Prints one JSON line per
@@ -20,7 +20,8 @@ the load average, since this machine is shared.
 examples/footprint/footprint.toml (the 60 s pass with climb-out) on an N x N grid over its 400 m x 400 m, the whole
 process from the flight on (cluster start, spheres, propagation, files), and in the same run the direct path's
 cost per observer-second on ``--direct-observers`` observers of the same flight (one process), so the two costs per
-observer-second are compared on the same machine at the same moment.
+observer-second are compared on the same machine at the same moment; ``--cli`` first times the shipped example's
+whole process, ``rotornoise run examples/footprint/footprint.toml --map`` (40 000 observers, its plots and report).
 """
 
 import argparse
@@ -101,10 +102,35 @@ def speedup(case, flight, obs, workers, tmp):
                       "cpus": os.cpu_count()}), flush=True)
 
 
-def spheres(n, workers, direct_observers, tmp):
-    """The sphere path on the footprint's N x N grid against the direct path's cost per observer-second."""
+def whole_process(tmp):
+    """``rotornoise run examples/footprint/footprint.toml --map`` in a fresh process, timed from its start to its
+    exit (import, flight, cluster, spheres, propagation, files, plots, report), and the CPU time of it and its
+    worker processes."""
+    import resource
+    import subprocess
+    import sys
+
+    before = resource.getrusage(resource.RUSAGE_CHILDREN)
+    t0 = time.perf_counter()
+    subprocess.run([sys.executable, "-c", "from rotornoise.cli.main import console; console()", "run", str(FOOTPRINT),
+                    "--map", "--out", str(tmp / "cli")], check=True, capture_output=True)
+    wall = time.perf_counter() - t0
+    after = resource.getrusage(resource.RUSAGE_CHILDREN)
+    stats = json.loads((tmp / "cli" / "noise_map_stats.json").read_text())
+    print(json.dumps({"path": "whole process (rotornoise run footprint.toml --map)", "wall_s": round(wall, 2),
+                      "cpu_s": round(after.ru_utime - before.ru_utime + after.ru_stime - before.ru_stime, 1),
+                      "map_s": round(stats["wall_s"], 2), "spheres_s": round(stats["spheres_s"], 2),
+                      "propagation_s": round(stats["propagation_s"], 2), "observers": stats["observers"],
+                      "load_avg_1min": os.getloadavg()[0]}), flush=True)
+
+
+def spheres(n, workers, direct_observers, tmp, cli: bool = False):
+    """The sphere path on the footprint's N x N grid against the direct path's cost per observer-second (with
+    ``cli``, first the shipped example's whole process, :func:`whole_process`)."""
     from rotornoise.chain.sphere_maps import sphere_map
 
+    if cli:
+        whole_process(tmp)
     t0 = time.perf_counter()
     case = load_case(FOOTPRINT)
     flight = fly_case(case, noise=False).flight
@@ -141,12 +167,14 @@ def main():
     ap.add_argument("--speedup-observers", type=int, default=16)
     ap.add_argument("--skip-fit", action="store_true")
     ap.add_argument("--spheres", type=int, metavar="N", help="time the sphere path on the footprint's N x N grid")
+    ap.add_argument("--cli", action="store_true",
+                    help="with --spheres: first time the whole 'rotornoise run footprint.toml --map' process")
     ap.add_argument("--direct-observers", type=int, default=2)
     args = ap.parse_args()
     rows = []
     tmp = Path(tempfile.mkdtemp(prefix="bench_maps_"))
     if args.spheres:
-        spheres(args.spheres, args.workers, args.direct_observers, tmp)
+        spheres(args.spheres, args.workers, args.direct_observers, tmp, args.cli)
         return
     flights = {}
     for T in args.durations:

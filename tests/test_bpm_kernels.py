@@ -98,9 +98,9 @@ def test_revolution_sum_equals_the_energy_sum():
 def test_segment_energy_is_the_revolution_sum_of_the_levels(tripped):
     """The fused pass (self_noise.segment_energy: levels summed as they are computed, none stored) against
     segment_levels followed by revolution_sum, for every mechanism over every branch (stalled, part-laminar, sharp
-    and blunt edges): the same operations in the same order, so the same sums to 1e-14 relative (room for a
-    different libm ``exp`` in the two kernels' builds; here they are equal); LBL-VS None exactly when no segment is
-    laminar."""
+    and blunt edges): the same operations in the same order, each energy by exp_batch within 1 ulp of the C
+    library's exp that revolution_sum uses, so the same sums to 1e-14 relative (sums of positive terms: at most
+    1 ulp, 1.1e-16, apart); LBL-VS None exactly when no segment is laminar."""
     from rotornoise.acoustics.bpm.kernels import revolution_sum
     from rotornoise.acoustics.bpm.self_noise import segment_energy
 
@@ -120,3 +120,22 @@ def test_segment_energy_is_the_revolution_sum_of_the_levels(tripped):
         expected = revolution_sum(levels[name], weight)
         assert sums[name].shape == (3, 34) and np.all(expected > 0.0), name
         np.testing.assert_allclose(sums[name], expected, rtol=1e-14, atol=0, err_msg=name)
+
+
+def test_exp_batch_is_within_one_ulp_of_the_c_library():
+    """acoustics.bpm.kernels.exp_batch (Cody-Waite reduction, degree-13 Taylor polynomial, exponent bits) against
+    numpy's exp (the C library's, correctly rounded to within 0.5-1 ulp): within 1 ulp of it over -708..709, on a
+    uniform grid of 2 million arguments and 1 million random ones in the range of BPM energies (levels of -350 to
+    170 dB: arguments -80 to 40); 0 below -708 and for -inf (a mechanism that does not apply); 1 at 0 exactly."""
+    from rotornoise.acoustics.bpm.kernels import exp_batch
+
+    rng = np.random.default_rng(7)
+    x = np.concatenate([np.linspace(-708.0, 709.0, 2_000_001), rng.uniform(-80.0, 40.0, 1_000_000)])
+    out = np.empty_like(x)
+    exp_batch(x, np.empty_like(x), out)
+    ref = np.exp(x)
+    assert np.max(np.abs(out - ref) / np.spacing(ref)) <= 1.0
+    edge = np.array([-np.inf, -1000.0, -708.5, 0.0])
+    got = np.empty(4)
+    exp_batch(edge, np.empty(4), got)
+    assert got.tolist() == [0.0, 0.0, 0.0, 1.0]

@@ -42,8 +42,8 @@ def test_forward_flight_sphere_and_direct_maps_agree_beyond_the_far_field(tmp_pa
     cruise, 64 steps per revolution, hard ground, absorption) at two of its 100 ground observers, on the record of
     the whole map: beside and 25 m off the cruise track, beyond the 10 m sphere, LAmax heard in the cruise span
     (sphere_limits = 0). Sphere and direct maps within the issue's 1 dB in LAmax and SEL and 1 EPNdB (measured
-    with docs/figures/make_map_agreement.py on all 100: 0.05 / 0.03 / 0.04 at (5, 5) m and 0.05 / 0.09 / 0.09 at
-    (25, 25) m)."""
+    with docs/figures/make_map_agreement.py on all 100 observers, default sphere grid of 10 deg rows and 5 deg
+    azimuths: at most 0.11 dB, 0.13 dB and 0.97 EPNdB, 95 % 0.10 / 0.10 / 0.24)."""
     from dataclasses import replace
 
     from conftest import REPO

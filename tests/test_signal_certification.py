@@ -238,3 +238,37 @@ def test_laeq_and_a_weighting_of_a_tone():
     ref = 10.0 * math.log10(0.5 / P_REF**2)
     assert levels[0] == pytest.approx(ref, abs=0.01)
     assert levels[1] == pytest.approx(ref - 19.1, abs=0.05)
+
+
+def test_map_epnl_computes_tone_corrections_only_where_they_can_matter():
+    """chain.levels.epnl_levels computes C only near the windows that can reach PNLTM - 10 dB (PNL + 20/3 dB); it
+    must equal the EPNL of the PNLT of every window (cert.pnlt, cert.epnl with C everywhere) to round-off, for
+    flyover-like histories (a peak 40 dB above the ends) with strong tones in random bands, a second peak, and
+    each observer's own contiguous run of windows (a map chunk's ``own``)."""
+    from types import SimpleNamespace
+
+    from rotornoise.chain.levels import epnl_levels
+    from rotornoise.signal.bands import fractional_octave_bands
+
+    rng = np.random.default_rng(36)
+    bands = fractional_octave_bands(3, 25.0, 12500.0)
+    n_obs, n_w = 40, 160
+    t = np.arange(n_w)[None, :, None]
+    peak = rng.uniform(30, 130, size=(n_obs, 1, 1))
+    level = 75.0 - 40.0 * np.abs(t - peak) / 40.0 - 0.01 * (t - peak) ** 2 + rng.normal(0, 1.5, (n_obs, n_w, 1))
+    level = level + 12.0 * np.exp(-0.5 * ((t - 40.0) / 3.0) ** 2) * (np.arange(n_obs)[:, None, None] % 3 == 0)
+    shape = -0.3 * np.abs(np.arange(len(bands)) - 15)[None, None, :]
+    tone = np.zeros((n_obs, n_w, len(bands)))
+    tone[np.arange(n_obs), :, rng.integers(8, len(bands), n_obs)] = rng.uniform(0, 25, (n_obs, n_w))
+    msp = 4e-10 * 10 ** ((level + shape + tone) / 10)
+    noise = SimpleNamespace(bands=bands, tonal_band_msp=msp, broadband_band_msp=0 * msp, window_length=1.0)
+    spl = cert.pnl_band_levels(bands.center, msp)
+    full = cert.pnlt(spl)
+    want = cert.epnl(full, 0.5, cert.tone_correction(spl))[0]
+    np.testing.assert_allclose(epnl_levels(noise), want, rtol=0, atol=1e-9)
+    lo, hi = rng.integers(0, 40, n_obs), rng.integers(110, n_w, n_obs)
+    own = (np.arange(n_w)[None, :] >= lo[:, None]) & (np.arange(n_w)[None, :] <= hi[:, None])
+    c = cert.tone_correction(spl)
+    want_own = [cert.epnl(full[k, own[k]], 0.5, c[k, own[k]])[0] for k in range(n_obs)]
+    np.testing.assert_allclose(epnl_levels(noise, own), want_own, rtol=0, atol=1e-9)
+    assert np.mean(c > 0) > 0.3  # tone corrections present

@@ -28,7 +28,7 @@ from rotornoise.chain.spheres import (
 from rotornoise.motion.rigid_body import rotation_matrix
 from rotornoise.signal.bands import fractional_octave_bands
 from rotornoise.vehicle.path import FlightPath, source_step
-from rotornoise.vehicle.propagation import air_absorption
+from rotornoise.vehicle.propagation import air_absorption, tone_bands
 from rotornoise.vehicle.sphere_propagation import (
     SourceSpheres,
     delany_bazley,
@@ -98,40 +98,44 @@ def test_far_field_levels_fall_6_db_per_doubling_of_the_radius(steady):
         assert np.all(np.abs(b0 - b1 - 20 * np.log10(2)) < 0.01)
 
 
-def test_5_degree_grid_converges(steady):
-    """Linear interpolation between 5 deg polar rows, against the sphere computed at the midpoints: BPF within
-    0.15 dB (measured 0.09-0.11 dB; 10 deg: 0.35-0.41 dB, 20 deg: 1.1-1.5 dB); broadband OASPL within 0.15 dB except
-    at the cusp of the rotor-plane minimum (BPM's directivity zero, 10 dB below the maximum), within 1.3 dB there
-    (measured 1.20 dB at 82.5 deg with BPM at the zero-lift angle, 1.04 dB chord-referenced: the grid is not
-    refined at the cusp, docs/maps.md)."""
+def test_polar_grid_converges(steady):
+    """Linear interpolation between polar rows (the propagation's: complex tones, log band mean squares), against
+    the sphere computed at the midpoints, on a 2.5 deg block at 0 and 90 deg azimuth. 10 deg rows (the default base
+    grid): BPF within the refinement tolerance of 0.5 dB everywhere (measured 0.41 dB at 95 deg; 5 deg rows: 0.11
+    dB), so the tones need no refinement here; broadband OASPL within 0.5 dB except at the cusp of the rotor-plane
+    minimum (BPM's directivity zero, 10 dB below the maximum), where it misses by more (measured 0.74 dB at 85 deg;
+    5 deg rows: 1.20 dB at 82.5 deg) and the refinement adds rows (test_refined_grid_meets_its_tolerance)."""
     case, flight = steady
     fine = np.radians(np.arange(0.0, 180.01, 2.5))
     b = sphere_block(flight, (0.0, 3.0), fine, np.radians([0.0, 90.0]), case.atmosphere, case.acoustics, 10.0)
-    for arr, tol, cusp_tol in ((2 * np.abs(b["tonal"][..., 1]) ** 2, 0.15, 0.15), (b["broadband"].sum(-1), 0.15, 1.3)):
-        coarse = arr[::2]
-        err = np.abs(_db(0.5 * (coarse[:-1] + coarse[1:])) - _db(arr[1::2]))
-        lvl = _db(arr[1::2])
-        cusp = np.abs(np.degrees(fine[1::2])[:, None] - np.degrees(fine[np.argmin(_db(arr), axis=0)])[None, :]) < 6
+    for arr, k, tol, cusp_tol in ((2 * np.abs(b["tonal"][..., 1]) ** 2, 4, 0.5, 0.5),
+                                  (2 * np.abs(b["tonal"][..., 1]) ** 2, 2, 0.15, 0.15),
+                                  (b["broadband"].sum(-1), 4, 0.5, 1.0), (b["broadband"].sum(-1), 2, 0.15, 1.3)):
+        coarse, mid = arr[::k], arr[k // 2::k]
+        err = np.abs(_db(0.5 * (coarse[:-1] + coarse[1:])) - _db(mid))
+        lvl = _db(mid)
+        at = np.degrees(fine[k // 2::k])
+        cusp = np.abs(at[:, None] - np.degrees(fine[np.argmin(_db(arr), axis=0)])[None, :]) < 6
         assert np.all(err[~cusp] < tol)
         assert np.all(err < cusp_tol)
         assert lvl.max() - lvl[cusp].max() > 5.0 or not np.any(cusp)
 
 
 def test_refined_grid_meets_its_tolerance(steady):
-    """The refined sphere (compute_spheres: 5 deg rows plus rows where the midpoint check missed by more than
+    """The refined sphere (compute_spheres: 10 deg rows plus rows where the midpoint check missed by more than
     0.5 dB) against the sphere computed at the midpoint of every final polar interval, at 0 and 90 deg azimuth:
     the propagation's interpolation (complex tones, log band mean squares) misses the BPF level and the broadband
     OASPL by at most the refinement tolerance, 0.5 dB, wherever the level lies within 30 dB of the sphere's
-    maximum (measured: 0.04 dB BPF, 0.41 dB broadband at 83.1 deg; rows added at 77.5, 82.5, 83.75 and 87.5 deg), and the
-    grid holds every 5 deg row plus refined rows near the rotor plane."""
+    maximum (measured: 0.16 dB BPF at 115 deg, 0.41 dB broadband at 83.1 deg; rows added at 75, 77.5, 82.5, 83.75,
+    85, 87.5, 95, 125 and 135 deg), and the grid holds every 10 deg row plus refined rows."""
     from rotornoise.chain.spheres import _indicators
 
     case, flight = steady
     sph = compute_spheres(flight, case.atmosphere, case.acoustics)
     deg = np.degrees(sph.polar)
-    assert set(np.round(np.arange(0.0, 180.1, 5.0), 9)) <= set(np.round(deg, 9))
-    extra = deg[~np.isclose(deg % 5.0, 0.0) & ~np.isclose(deg % 5.0, 5.0)]
-    assert extra.size >= 1 and np.all(np.abs(extra - 90.0) < 15.0)
+    assert set(np.round(np.arange(0.0, 180.1, 10.0), 9)) <= set(np.round(deg, 9))
+    extra = deg[~np.isclose(deg % 10.0, 0.0) & ~np.isclose(deg % 10.0, 10.0)]
+    assert np.any(np.abs(extra - 85.0) < 3.0)  # the broadband's rotor-plane cusp
     mid = 0.5 * (sph.polar[:-1] + sph.polar[1:])
     j = [0, 18]  # azimuth 0 and 90 deg
     got = sphere_block(flight, (0.0, 3.0), mid, sph.azimuth[j], case.atmosphere, case.acoustics, 10.0)
@@ -350,6 +354,12 @@ def test_compiled_kernels_match_the_numpy_reference():
     assert np.any((ref.tau > 4.0) & (ref.tau < 6.0))  # emissions between the states
     for k in ("tonal", "tonal_a", "tonal_band", "broadband"):
         np.testing.assert_allclose(getattr(rec, k), getattr(ref, k), rtol=1e-9, atol=1e-18, err_msg=k)
+    # the tones into bands as the direct chain's analyser puts them (vehicle.kernels.tone_band_sum against ToneBands.at)
+    analyser = tone_bands(bands, 1024, 1.0 / 8192.0, 900.0)
+    rec = receive(sph, line, obs, times, atm, bands, 900.0, analyser=analyser, **kw)
+    ref = receive(sph, line, obs, times, atm, bands, 900.0, backend="numpy", analyser=analyser, **kw)
+    assert np.count_nonzero(ref.tonal_band.sum(-1)) > 0.5 * ref.tonal.size
+    np.testing.assert_allclose(rec.tonal_band, ref.tonal_band, rtol=1e-9, atol=1e-18)
 
 
 def test_delany_bazley_ground_limits():
@@ -382,8 +392,8 @@ def test_sphere_map_agrees_with_the_direct_map_beyond_the_far_field(steady, tmp_
         assert ds.attrs["radius_m"] == 10.0 and ds.attrs["reference_pressure_Pa"] == 2e-5
         assert ds["L_broadband"].dims == ("state", "polar_angle", "azimuth", "band")
         assert ds["L_tonal"].attrs["units"] == "0.1 lg(re 4e-10 Pa2)"
-        assert ds.sizes["azimuth"] == 72 and ds.sizes["polar_angle"] >= 37  # the 5 deg rows and refined ones
-        assert set(np.round(np.arange(0.0, 180.1, 5.0), 9)) <= set(np.round(ds["polar_angle"].values, 9))
+        assert ds.sizes["azimuth"] == 72 and ds.sizes["polar_angle"] >= 20  # the 10 deg rows and refined ones
+        assert set(np.round(np.arange(0.0, 180.1, 10.0), 9)) <= set(np.round(ds["polar_angle"].values, 9))
 
 
 def _case_file(tmp_path, shared_data, **acoustics):

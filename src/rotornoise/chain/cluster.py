@@ -76,7 +76,27 @@ def open_client(workers: int | None = None, scheduler: str | None = None, memory
         cluster = LocalCluster(n_workers=n, threads_per_worker=1, processes=True, memory_limit=int(memory_limit),
                                dashboard_address=":0", silence_logs=logging.ERROR)
     with cluster, Client(cluster) as client:
-        yield client
+        try:
+            yield client
+        finally:
+            _quiet_shutdown(client)
+
+
+def _silence_distributed_logs():
+    """On a worker about to be closed: its ``distributed`` loggers above CRITICAL, so that the heartbeat it may
+    still send to a scheduler already closing ("Failed to communicate with scheduler during heartbeat", a
+    traceback) does not reach the command's stderr."""
+    for name in ["distributed", *(n for n in logging.root.manager.loggerDict if n.startswith("distributed."))]:
+        logging.getLogger(name).setLevel(logging.CRITICAL + 1)
+
+
+def _quiet_shutdown(client):
+    """Before a LocalCluster started here is closed: :func:`_silence_distributed_logs` on its workers (the
+    shutdown race of a worker's heartbeat; a lost worker was already reported by :func:`gather_logged`)."""
+    try:
+        client.run(_silence_distributed_logs)
+    except Exception:  # noqa: BLE001 - a worker already gone needs no silencing; closing goes on regardless
+        pass
 
 
 def worker_count(client) -> int:

@@ -13,6 +13,7 @@ Every level is taken by :func:`rotornoise.signal.decibels.level_db`.
 
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass
 
 import numpy as np
@@ -121,19 +122,36 @@ def window_levels(tonal_energy, tonal_energy_a, broadband_band_msp, coverage, wi
 def epnl_levels(noise, own=None):
     """EPNL per observer [EPNdB] (14 CFR 36 A36.4, :func:`rotornoise.signal.certification.epnl`) from the PNLT of
     each window's 1/3-octave bands, sampled at the window hop, over each observer's own windows (``own``, (n, n_w)
-    bool; default all); None when the bands do not cover 50 Hz - 10 kHz in thirds of an octave."""
+    bool, each row one contiguous run; default all); None when the bands do not cover 50 Hz - 10 kHz in thirds of
+    an octave.
+
+    The tone correction C (0 to :data:`~rotornoise.signal.certification.TONE_C_MAX` dB, A36.4.3.1) is computed
+    where it can matter: from the first to the last window whose PNL + C_max reaches the observer's largest PNL
+    less 10 dB, and the samples beside them that the down points and the bandsharing average read. Any other
+    window has PNLT below PNLTM - 10 dB (PNLTM >= max PNL) whatever its C, outside the duration sum, so it is
+    given C = 0 there (it stays below the threshold): the EPNL is the one of every window's C."""
     from rotornoise.signal import certification as cert
 
     try:
         spl = cert.pnl_band_levels(noise.bands.center, noise.tonal_band_msp + noise.broadband_band_msp)
     except InputError:
         return None
-    tones = cert.tone_correction(spl)
-    history = cert.pnl(spl) + tones  # cert.pnlt(spl), its tone correction computed once
     hop = 0.5 * noise.window_length
+    level = cert.pnl(spl)
+    mine = np.ones(level.shape, dtype=bool) if own is None else np.asarray(own, dtype=bool)
+    top = np.max(np.where(mine, level, -np.inf), axis=1, keepdims=True)
+    reach = mine & (level + cert.TONE_C_MAX >= top - cert.DOWN_POINTS)
+    k = np.arange(level.shape[1])
+    side = max(1, int(math.floor(cert.BANDSHARING_HALF_WINDOW / hop + 1e-9)))  # the down points' neighbour, +-1 s
+    first = np.where(reach.any(axis=1), np.argmax(reach, axis=1), level.shape[1])[:, None] - side
+    last = (level.shape[1] - 1 - np.argmax(reach[:, ::-1], axis=1))[:, None] + side
+    needed = (k[None, :] >= first) & (k[None, :] <= last)
+    tones = np.zeros(level.shape)
+    tones[needed] = cert.tone_correction(spl[needed])
+    history = level + tones  # cert.pnlt(spl) where C is computed
     if own is None:
         return cert.epnl(history, hop, tones)[0]
-    return np.array([cert.epnl(history[k, own[k]], hop, tones[k, own[k]])[0] for k in range(own.shape[0])])
+    return np.array([cert.epnl(history[j, mine[j]], hop, tones[j, mine[j]])[0] for j in range(mine.shape[0])])
 
 
 def observer_levels(noise, own=None, window_time=None) -> dict:

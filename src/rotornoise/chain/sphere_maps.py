@@ -327,13 +327,6 @@ def sphere_map(case, flight, out: str | Path, settings: MapSettings | None = Non
         t0 = time.perf_counter()
         src = compute_spheres(flight, atmosphere, acoustics, spheres, client)
         stats["spheres_s"] = time.perf_counter() - t0
-        write_netcdf(out / SPHERES_FILE, spheres_dataset(src, case.name))
-        t0 = time.perf_counter()
-        npd_states = _npd_states(src, atmosphere, acoustics, f_top, acoustics.absorption)
-        if npd_states:
-            write_table(out / NPD_FILE, npd_table(src, atmosphere, acoustics, f_top, npd_states))
-            write_anp_npd(out / NPD_ANP_FILE, npd_anp_rows(src, npd_states, atmosphere, acoustics, f_top, case.name))
-        stats["npd_s"] = time.perf_counter() - t0
         t0 = time.perf_counter()
         n_times = int(math.ceil(layout.n_samples / layout.hop)) * SUBSAMPLES
         groups = _chunks(n, n_workers, n_times, settings.chunk_observers)
@@ -343,18 +336,34 @@ def sphere_map(case, flight, out: str | Path, settings: MapSettings | None = Non
             own = None if windows is None else (windows[0][g], windows[1][g])
             return (positions[g], g, layout, atmosphere, acoustic, f_top, acoustics.ground_flow_resistivity, own)
 
+        def sphere_files():
+            """spheres.nc and the NPD tables (on a cluster, written here while the workers propagate)."""
+            start = time.perf_counter()
+            write_netcdf(out / SPHERES_FILE, spheres_dataset(src, case.name))
+            npd_states = _npd_states(src, atmosphere, acoustics, f_top, acoustics.absorption)
+            if npd_states:
+                write_table(out / NPD_FILE, npd_table(src, atmosphere, acoustics, f_top, npd_states))
+                write_anp_npd(out / NPD_ANP_FILE,
+                              npd_anp_rows(src, npd_states, atmosphere, acoustics, f_top, case.name))
+            stats["npd_s"] = time.perf_counter() - start
+
         if client is None:
+            sphere_files()
+            t0 = time.perf_counter()
             results = [sphere_chunk(src, flight, *args(g)) for g in groups]
         else:
-            remote_src, remote_flight = client.scatter([src, flight], broadcast=True)
+            # the propagation reads the total broadband, not its mechanisms (a third of the spheres' bytes)
+            remote_src, remote_flight = client.scatter([replace(src, mechanisms={}), flight], broadcast=True)
             futures = [client.submit(logged_call, sphere_chunk, remote_src, remote_flight, *args(g), pure=False)
                        for g in groups]
+            sphere_files()
             results = gather_logged(client, futures)
         stats["propagation_s"] = time.perf_counter() - t0
     stats["chunks"] = [r[1] for r in results]
     levels = xr.concat([r[0] for r in results], dim="observer").sortby("observer")
     sigma = acoustics.ground_flow_resistivity
     fingerprint = case_fingerprint(case, {"method": "spheres", "radius": spheres.radius, "step": spheres.step,
+                                          "azimuth_step": spheres.azimuth_step,
                                           "state_tolerance_db": spheres.state_tolerance_db,
                                           "refine_tolerance_db": spheres.refine_tolerance_db,
                                           "window_db": settings.window_db, "observers": n, "ground": sigma})

@@ -10,9 +10,10 @@ chosen so that a state midway between two consecutive ones lies within ``state_t
 interpolated between them (the propagation interpolates them in dB, linear in time).
 
 **Directions.** In the body frame, polar angle ``theta`` from the body z axis (0 up, pi down) and azimuth ``phi``
-from the body x axis towards y, ``n_B = (sin theta cos phi, sin theta sin phi, cos theta)``, on a regular grid of
-``step`` (default 5 deg, ``tests/test_spheres.py`` measures the interpolation error of coarser grids) with polar
-rows added where a midpoint check misses by more than ``refine_tolerance_db`` (:func:`compute_spheres`).
+from the body x axis towards y, ``n_B = (sin theta cos phi, sin theta sin phi, cos theta)``, on a grid of polar
+rows every ``step`` (default 10 deg) and azimuths every ``azimuth_step`` (default 5 deg; ``tests/test_spheres.py``
+measures the interpolation error of each, docs/maps.md) with polar rows added where a midpoint check misses by more
+than ``refine_tolerance_db`` (:func:`compute_spheres`); a pole row is one direction, computed once.
 
 **Tonal** (the manoeuvre's F1A stage, :func:`rotornoise.acoustics.noise.noise`, with the manoeuvre's sources,
 :func:`rotornoise.chain.manoeuvre.source_providers`): an observer that moves with the vehicle at its velocity ``V``,
@@ -73,7 +74,11 @@ class SphereSettings:
         Sphere radius [m], in the acoustic far field of the vehicle (default 10 m: ``tests/test_spheres.py``
         measures 1/r spreading from there on, within 0.2 dB per doubling for the tones, for a DJI 9443 rotor).
     step : float
-        Polar and azimuth step of the base grid [rad] (default 5 deg).
+        Polar step of the base grid [rad] (default 10 deg, refined where levels change fast:
+        ``refine_tolerance_db``; ``tests/test_spheres.py`` measures the interpolation error of each grid).
+    azimuth_step : float
+        Azimuth step [rad] (default 5 deg: near the rotor plane the BPM revolution average of 16 blade positions
+        varies by up to 6 dB around the vehicle with a 45 deg period, and the tones' lobes need it too).
     rows_per_task : int
         Polar rows per Dask task.
     state_tolerance_db : float
@@ -86,14 +91,16 @@ class SphereSettings:
         Largest error of the polar interpolation at the midpoint of two rows (:func:`compute_spheres`) [dB]; 0
         turns the refinement off.
     min_step : float
-        Smallest polar spacing of the refinement [rad] (default a quarter of ``step``).
+        Smallest polar spacing of the refinement [rad] (default 1.25 deg, the rows the BPM cusp at the rotor
+        plane needs).
 
     The ground is the propagation's, not the sphere's: ``[acoustics] ground``
     (:attr:`rotornoise.acoustics.settings.AcousticSettings.ground_flow_resistivity`).
     """
 
     radius: float = 10.0
-    step: float = math.radians(5.0)
+    step: float = math.radians(10.0)
+    azimuth_step: float = math.radians(5.0)
     rows_per_task: int = 4
     state_tolerance_db: float = 0.5
     max_states: int = 48
@@ -103,10 +110,11 @@ class SphereSettings:
     def __post_init__(self):
         if not self.radius > 0:
             raise InputError(f"the sphere radius must be > 0 m, got {self.radius}", source="sphere radius")
-        n = math.pi / self.step
-        if not (self.step > 0 and abs(n - round(n)) < 1e-9 and round(n) >= 2):
-            raise InputError(f"the sphere step must divide 180 deg, got {math.degrees(self.step):.6g} deg",
-                             source="sphere step")
+        for name, step, least in (("step", self.step, 2), ("azimuth_step", self.azimuth_step, 4)):
+            n = math.pi / step
+            if not (step > 0 and abs(n - round(n)) < 1e-9 and round(n) >= least):
+                raise InputError(f"the sphere {name} must divide 180 deg, got {math.degrees(step):.6g} deg",
+                                 source=f"sphere {name}")
         if not (self.state_tolerance_db > 0 and self.max_states >= 1):
             raise InputError(f"the state tolerance must be > 0 dB and max_states >= 1, got {self.state_tolerance_db} "
                              f"dB and {self.max_states}", source="sphere states")
@@ -139,12 +147,15 @@ PROBE_STEP = math.radians(30.0)  # directions of the state probes (7 x 12)
 PROBE_FLOOR_DB = 20.0  # probe levels are compared down to this far below their maximum
 MAX_STATE_CHANGE_DB = 3.0  # largest level change between consecutive states (bounds the nearest state's error)
 REFINE_RANGE_DB = 30.0  # the refinement checks directions down to this far below a state's maximum
+REFINE_CHECK_AZIMUTH = math.radians(30.0)  # azimuth spacing of the refinement's midpoint checks
+MIN_STEP = math.radians(1.25)  # default smallest polar spacing of the refinement
 
 
-def _grid(step: float):
+def _grid(step: float, azimuth_step: float | None = None):
     n_p = int(round(math.pi / step))
     polar = np.linspace(0.0, math.pi, n_p + 1)
-    azimuth = np.arange(2 * n_p) * step
+    n_a = 2 * int(round(math.pi / (step if azimuth_step is None else azimuth_step)))
+    azimuth = np.arange(n_a) * (2.0 * math.pi / n_a)
     return polar, azimuth
 
 
@@ -179,9 +190,33 @@ def rotor_angle(flight):
     return SplineHistory.from_rate(flight.trajectory.times, np.asarray(flight.omega, dtype=float)[:, 0]).spline
 
 
+_CACHE_SIZE = 4  # flights (and their source providers) kept per process: a worker's consecutive tasks of a state
+_cache: list = []  # (tag, flight, parameters, value), most recent last
+
+
+def _cached(tag: str, flight, parameters: tuple, make):
+    """``make()`` once per ``(tag, flight, parameters)`` in this process (the last :data:`_CACHE_SIZE` kept): the
+    frozen flight of a state and the source providers of a flight, which every task of the state (a block of polar
+    rows) would build again (splines of the loads and the motion: 10 % of a sphere's time). The flight is compared
+    by identity and held by the entry, so an entry is never mistaken for another flight's."""
+    for entry in _cache:
+        if entry[0] == tag and entry[1] is flight and entry[2] == parameters:
+            return entry[3]
+    value = make()
+    _cache.append((tag, flight, parameters, value))
+    del _cache[:-_CACHE_SIZE]
+    return value
+
+
 def _frozen(flight, state: SphereState, atmosphere: Atmosphere, settings: AcousticSettings):
     """The quasi-steady flight of ``state`` long enough for one revolution and the emission margins, and the rotor
-    angle ``delta`` [rad] by which the real rotors lead the frozen ones at ``tau_s``."""
+    angle ``delta`` [rad] by which the real rotors lead the frozen ones at ``tau_s`` (cached per flight and step,
+    :func:`_cached`)."""
+    return _cached("frozen", flight, (state.step, float(atmosphere.speed_of_sound), settings.steps_per_revolution),
+                   lambda: _make_frozen(flight, state, atmosphere, settings))
+
+
+def _make_frozen(flight, state: SphereState, atmosphere: Atmosphere, settings: AcousticSettings):
     c0 = float(atmosphere.speed_of_sound)
     times = flight.trajectory.times
     k = state.step
@@ -224,9 +259,17 @@ def sphere_block(flight, span, polar_rows, azimuth, atmosphere: Atmosphere, sett
 
     c0 = float(atmosphere.speed_of_sound)
     tau_s, velocity, attitude, omega = _state(flight, span, c0)
-    n_body = sphere_directions(np.asarray(polar_rows, dtype=float), np.asarray(azimuth, dtype=float))
+    polar_rows = np.asarray(polar_rows, dtype=float)
+    n_body = sphere_directions(polar_rows, np.asarray(azimuth, dtype=float))
     shape = n_body.shape[:2]
-    n_earth = n_body.reshape(-1, 3) @ attitude.T
+    # a pole row (polar angle 0 or pi) is one direction at every azimuth: computed once, at the first azimuth
+    pole = np.repeat(np.abs(np.sin(polar_rows)) < 1e-12, shape[1])
+    first = np.tile(np.arange(shape[1]) == 0, shape[0])
+    kept = np.nonzero(~pole | first)[0]
+    slot = np.full(pole.size, -1)
+    slot[kept] = np.arange(kept.size)
+    slot[pole] = slot[(np.arange(pole.size) // shape[1] * shape[1])[pole]]
+    n_earth = n_body.reshape(-1, 3)[kept] @ attitude.T
     x_c = FlightPath.of(flight).at(np.array([tau_s]))[0]
     out: dict = {}
     with single_threaded():
@@ -249,12 +292,14 @@ def sphere_block(flight, span, polar_rows, azimuth, atmosphere: Atmosphere, sett
                 raise InputError(f"the steady span {span[0]:.4g}..{span[1]:.4g} s is shorter than one revolution and "
                                  "the emission margin; run the map with --direct", source="[manoeuvre]")
             p = np.zeros((start.shape[0], n_t))
-            for provider in source_providers(flight, settings, dtau, steady_reuse):
+            providers = _cached("sources", flight, (dtau, settings.thickness, steady_reuse),
+                                lambda: source_providers(flight, settings, dtau, steady_reuse))
+            for provider in providers:
                 history = noise(provider(tau), observers, atmosphere, t_start=tau_s + radius / c0,
                                 duration=n_t * dtau, dt=dtau, periodic=False)
                 p += history.thickness[:, :n_t] + history.loading[:, :n_t]
             X = np.fft.rfft(p, axis=1) / n_t
-            out["tonal"] = X[:, 1:(n_t + 1) // 2].reshape(*shape, -1)  # m = 1 .. below Nyquist
+            out["tonal"] = X[slot, 1:(n_t + 1) // 2].reshape(*shape, -1)  # m = 1 .. below Nyquist
         if settings.broadband:
             bpm_log = logging.getLogger("rotornoise.acoustics.bpm.rotor")
             once = OnceFilter()  # one warning per kind, not one per rotor and block
@@ -274,8 +319,8 @@ def sphere_block(flight, span, polar_rows, azimuth, atmosphere: Atmosphere, sett
                 for name in bb.computed:
                     parts[name] = parts.get(name, 0.0) + bb.mechanism(name)
             bpm_log.removeFilter(once)
-            out["broadband"] = total.reshape(*shape, -1)
-            out["mechanisms"] = {k: v.reshape(*shape, -1) for k, v in parts.items()}
+            out["broadband"] = total[slot].reshape(*shape, -1)
+            out["mechanisms"] = {k: v[slot].reshape(*shape, -1) for k, v in parts.items()}
     return out
 
 
@@ -493,22 +538,24 @@ def compute_spheres(flight, atmosphere: Atmosphere, settings: AcousticSettings, 
     """The source spheres of every flight condition of ``flight`` (:func:`plan_states`; module docstring), as Dask
     tasks of ``rows_per_task`` polar rows on ``client`` (None: in this process).
 
-    **Refinement.** On the base grid (``step``), each polar interval is checked at its midpoint: the sphere there,
-    computed on every sixth azimuth (30 deg) for every state, against the propagation's interpolation between the
-    interval's rows (:func:`_midpoint_error`); where it misses by more than ``refine_tolerance_db`` the midpoint
-    row is added on every azimuth and its two halves are checked in the next round, down to ``min_step``."""
+    **Refinement.** On the base grid (``step`` x ``azimuth_step``), each polar interval is checked at its midpoint:
+    the sphere there, computed every :data:`REFINE_CHECK_AZIMUTH` in azimuth for every state, against the
+    propagation's interpolation between the interval's rows (:func:`_midpoint_error`); where it misses by more than
+    ``refine_tolerance_db`` the midpoint row is added on every azimuth and its two halves are checked in the next
+    round, down to ``min_step``."""
     spheres = SphereSettings() if spheres is None else spheres
     c0 = float(atmosphere.speed_of_sound)
     shared = _share(client, flight)
     plan, unresolved = plan_states(flight, atmosphere, settings, spheres, client, shared)
-    polar, azimuth = _grid(spheres.step)
+    polar, azimuth = _grid(spheres.step, spheres.azimuth_step)
     blades = flight.vehicle.rotors[0].rotor.n_blades
     grid = _rows(client, shared, plan, list(polar), azimuth, atmosphere, settings, spheres)
     rows = {float(p): [{k: (v[i] if k != "mechanisms" else {m: w[i] for m, w in v.items()}) for k, v in g.items()}
                        for g in grid] for i, p in enumerate(polar)}
     tops = [_indicators(g, blades).max(axis=(0, 1)) for g in grid]
-    min_step = spheres.step / 4.0 if spheres.min_step is None else spheres.min_step
-    check = azimuth[::6]
+    min_step = MIN_STEP if spheres.min_step is None else spheres.min_step
+    stride = max(1, int(round(REFINE_CHECK_AZIMUTH / (azimuth[1] - azimuth[0]))))
+    check = azimuth[::stride]
     pending = [(float(a), float(b)) for a, b in zip(polar[:-1], polar[1:])]
     while spheres.refine_tolerance_db > 0 and pending:
         pending = [(a, b) for a, b in pending if 0.5 * (b - a) >= min_step * (1.0 - 1e-9)]
@@ -520,8 +567,8 @@ def compute_spheres(flight, atmosphere: Atmosphere, settings: AcousticSettings, 
         for i, (a, b) in enumerate(pending):
             err = 0.0
             for s in range(len(plan)):
-                lo = {k: v[::6][None] for k, v in rows[a][s].items() if k != "mechanisms"}
-                hi = {k: v[::6][None] for k, v in rows[b][s].items() if k != "mechanisms"}
+                lo = {k: v[::stride][None] for k, v in rows[a][s].items() if k != "mechanisms"}
+                hi = {k: v[::stride][None] for k, v in rows[b][s].items() if k != "mechanisms"}
                 md = {k: v[i:i + 1] for k, v in probe[s].items() if k != "mechanisms"}
                 err = max(err, float(np.max(_midpoint_error(lo, hi, md, blades, tops[s]))))
             if err > spheres.refine_tolerance_db:

@@ -68,7 +68,8 @@ def write_sphere_plots(folder: str | Path, ds) -> list[Path]:
     for s in range(n_s):
         speed = float(ds["speed"].values[s])
         span = (float(ds["span_start"].values[s]), float(ds["span_end"].values[s]))
+        when = f"steady {span[0]:.1f}-{span[1]:.1f} s" if span[1] > span[0] else f"quasi-steady at {span[0]:.2f} s"
         for k, (part, values) in enumerate(levels.items()):
-            plot_sphere_levels(az, pol, values[s], f"condition {s} ({span[0]:.1f}-{span[1]:.1f} s, {speed:.3g} m/s): "
+            plot_sphere_levels(az, pol, values[s], f"condition {s} ({when}, {speed:.3g} m/s): "
                                f"{part}, r = {float(ds.attrs.get('radius_m', np.nan)):g} m", ax=axes[s, k])
     return [save_figure(axes[0, 0], Path(folder) / "plots" / SPHERES_PLOT)]

@@ -97,6 +97,7 @@ NOY_SUM_WEIGHT = 0.15
 TONE_FIRST_BAND = 3  # A36.4.3.1(a): slopes start at band 3 (80 Hz)
 SLOPE_CHANGE_LIMIT = 5.0  # dB, A36.4.3.1(b): encircle slopes whose change exceeds 5 dB
 TONE_F_MIN = 1.5  # dB, A36.4.3.1(h): only level differences F >= 1.5 dB are noted
+TONE_C_MAX = 20.0 / 3.0  # dB, the largest tone correction of Table A36-2 (F >= 20 dB, 500 Hz - 5 kHz)
 DURATION_T0 = 10.0  # s, normalising time T of the duration correction (A36.4.5.4)
 HALF_SECOND = 0.5  # s, the standard's PNLT sampling interval dt (A36.4.5.3(a))
 DOWN_POINTS = 10.0  # dB, the duration correction integrates PNLT above PNLTM - 10 dB (A36.4.5.1)
@@ -169,17 +170,6 @@ def pnl(spl) -> np.ndarray:
     return PNL_OFFSET + PNL_SLOPE * np.log10(np.maximum(total, floor))
 
 
-def _table_a36_2(f_diff, centre) -> np.ndarray:
-    """Tone-correction factor C [dB] of level differences F [dB] in bands of nominal centre ``centre`` [Hz],
-    Table A36-2: 50 <= f < 500 Hz and 5 < f <= 10 kHz: C = F/3 - 1/2 (1.5 <= F < 3), F/6 (3 <= F < 20),
-    3 1/3 (F >= 20); 500 <= f <= 5000 Hz: C = 2F/3 - 1, F/3, 6 2/3."""
-    mid = (centre >= 500.0) & (centre <= 5000.0)
-    low = np.where(f_diff < 3.0, f_diff / 3.0 - 0.5, np.where(f_diff < 20.0, f_diff / 6.0, 10.0 / 3.0))
-    high = np.where(f_diff < 3.0, 2.0 * f_diff / 3.0 - 1.0, np.where(f_diff < 20.0, f_diff / 3.0, 20.0 / 3.0))
-    c = np.where(mid, high, low)
-    return np.where(f_diff >= TONE_F_MIN, c, 0.0)
-
-
 def tone_correction(spl) -> np.ndarray:
     """Tone-correction factor C [dB] of one-third octave spectra, the ten steps of 14 CFR Part 36 A36.4.3.1.
 
@@ -195,8 +185,12 @@ def tone_correction(spl) -> np.ndarray:
     6. ``sbar(i) = (s'(i) + s'(i+1) + s'(i+2)) / 3`` for i = 3..23;
     7. background ``SPL''(3) = SPL(3)``, ``SPL''(i) = SPL''(i-1) + sbar(i-1)`` for i = 4..24;
     8. ``F(i) = SPL(i) - SPL''(i)``, kept where F >= 1.5 dB;
-    9. ``C(i)`` from F(i) and Table A36-2 (bands 3..24);
+    9. ``C(i)`` from F(i) and Table A36-2 (bands 3..24): for 50 <= f < 500 Hz and 5 < f <= 10 kHz
+       ``C = F/3 - 1/2`` (1.5 <= F < 3), ``F/6`` (3 <= F < 20), ``3 1/3`` (F >= 20); for 500 <= f <= 5000 Hz
+       ``C = 2F/3 - 1``, ``F/3``, ``6 2/3``;
     10. ``C = max_i C(i)``.
+
+    One compiled pass per spectrum (:func:`rotornoise.signal.kernels.tone_correction`).
 
     Parameters
     ----------
@@ -208,34 +202,13 @@ def tone_correction(spl) -> np.ndarray:
     ndarray, shape (...)
         C [dB], >= 0.
     """
+    from rotornoise.signal.kernels import tone_correction as compiled
+
     spl = _pnl_bands(spl)
-    L = spl[..., TONE_FIRST_BAND - 1:]  # bands 3..24 -> index 0..21
-    s = np.diff(L, axis=-1)  # s(4)..s(24) -> index 0..20 (s[j] = s(j + 4))
-    ds = np.diff(s, axis=-1)  # s(i) - s(i-1) for i = 5..24 -> index 0..19
-    circled = np.zeros(s.shape, dtype=bool)
-    circled[..., 1:] = np.abs(ds) > SLOPE_CHANGE_LIMIT  # step 2 (s(4) has no predecessor slope)
-    prev = np.concatenate([np.full(s.shape[:-1] + (1,), np.nan), s[..., :-1]], axis=-1)  # s(i-1)
-    circle_self = circled & (s > 0) & (s > prev)  # step 3(a): SPL(i) for slope s(i)
-    circle_prev = circled & (s <= 0) & (prev > 0)  # step 3(b): SPL(i-1)
-    mark = np.zeros(L.shape, dtype=bool)
-    mark[..., 1:] |= circle_self
-    mark[..., :-1] |= circle_prev
-    Lp = L.copy()  # step 4
-    inner = np.zeros(L.shape, dtype=bool)
-    inner[..., 1:-1] = True
-    neighbours = np.zeros_like(L)
-    neighbours[..., 1:-1] = 0.5 * (L[..., :-2] + L[..., 2:])
-    Lp = np.where(mark & inner, neighbours, Lp)
-    last = L[..., -2] + s[..., -2]  # SPL(23) + s(23)
-    Lp[..., -1] = np.where(mark[..., -1], last, L[..., -1])
-    sp = np.diff(Lp, axis=-1)  # step 5: s'(4)..s'(24)
-    sp = np.concatenate([sp[..., :1], sp, sp[..., -1:]], axis=-1)  # s'(3)..s'(25) -> index 0..22
-    sbar = (sp[..., :-2] + sp[..., 1:-1] + sp[..., 2:]) / 3.0  # step 6: sbar(3)..sbar(23) -> index 0..20
-    background = L[..., :1] + np.concatenate(  # step 7
-        [np.zeros(L.shape[:-1] + (1,)), np.cumsum(sbar, axis=-1)], axis=-1)
-    f_diff = L - background  # step 8
-    c = _table_a36_2(f_diff, PNL_BAND_CENTRES[TONE_FIRST_BAND - 1:])  # step 9
-    return c.max(axis=-1)  # step 10
+    centre = PNL_BAND_CENTRES[TONE_FIRST_BAND - 1:]
+    mid = (centre >= 500.0) & (centre <= 5000.0)  # Table A36-2's middle range
+    L = spl[..., TONE_FIRST_BAND - 1:].reshape(-1, centre.size)  # bands 3..24
+    return compiled(L, mid, SLOPE_CHANGE_LIMIT, TONE_F_MIN, TONE_C_MAX).reshape(spl.shape[:-1])
 
 
 def pnlt(spl) -> np.ndarray:

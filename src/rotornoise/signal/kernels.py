@@ -12,6 +12,10 @@ module of :mod:`rotornoise.signal`.
   every time step of a noise map's band histories (:func:`rotornoise.signal.psychoacoustics.loudness_from_bands`;
   MoSQITo 1.2's ``_main_loudness`` builds Python lists per spectrum, 5-11 us each, 50-100 core-seconds for a
   40 000-observer map), and of the time-varying loudness's 2 kHz core-loudness history;
+* :func:`tone_correction`: the tone-correction factor C of 14 CFR Part 36 A36.4.3.1 (its ten steps, one compiled
+  pass per 1/3-octave spectrum; the steps are listed at :func:`rotornoise.signal.certification.tone_correction`):
+  the EPNL of every window of a noise map (the vectorised numpy form built 20 arrays of the spectra's size, 40 %
+  of a sphere map's levels stage);
 * :func:`daniel_weber_roughness`: the roughness of one 200 ms spectrum per frame, Daniel & Weber's model
   (numpy, all 47 channels of a frame in one array operation; MoSQITo 1.2's ``roughness_dw`` loops in Python
   over channels and spectral components, 8 s per second of signal).
@@ -455,3 +459,63 @@ def total_loudness(core_loudness) -> np.ndarray:
     if core.ndim != 2 or core.shape[0] != ZUP.size:
         raise ValueError(f"core loudness needs {ZUP.size} critical bands on its first axis")
     return _slopes(core, ZUP, RNS, USL, 0, BARK_TOL)[0]
+
+
+@njit(cache=True)
+def _tone_correction(L, mid, slope_limit, f_min, c_max, out):  # pragma: no cover - compiled
+    # L (n, 22): bands 3..24 (index j = band - 3); mid (22,): 500 Hz - 5 kHz bands. Steps of A36.4.3.1 (a)-(j).
+    n_s, n = L.shape
+    s = np.empty(n - 1)
+    mark = np.empty(n, dtype=np.bool_)
+    Lp = np.empty(n)
+    sp = np.empty(n + 1)
+    for q in range(n_s):
+        for j in range(n - 1):  # (a) s[j] = s(j + 4) = SPL(j + 4) - SPL(j + 3)
+            s[j] = L[q, j + 1] - L[q, j]
+        for j in range(n):
+            mark[j] = False
+        for j in range(1, n - 1):  # (b) encircle s where it changes by > 5 dB; (c) encircle its SPL
+            if abs(s[j] - s[j - 1]) > slope_limit:
+                if s[j] > 0.0 and s[j] > s[j - 1]:
+                    mark[j + 1] = True
+                elif s[j] <= 0.0 and s[j - 1] > 0.0:
+                    mark[j] = True
+        for j in range(n):  # (d) new levels SPL' of the encircled bands
+            Lp[j] = L[q, j]
+        for j in range(1, n - 1):
+            if mark[j]:
+                Lp[j] = 0.5 * (L[q, j - 1] + L[q, j + 1])
+        if mark[n - 1]:
+            Lp[n - 1] = L[q, n - 2] + s[n - 3]
+        for j in range(n - 1):  # (e) new slopes s', with s'(3) = s'(4) and s'(25) = s'(24)
+            sp[j + 1] = Lp[j + 1] - Lp[j]
+        sp[0] = sp[1]
+        sp[n] = sp[n - 1]
+        background = L[q, 0]  # (g) SPL''(3) = SPL(3)
+        total = 0.0
+        c = 0.0
+        for j in range(n):
+            if j > 0:  # (f) average slope sbar(j - 1), (g) SPL''(i) = SPL''(i - 1) + sbar(i - 1)
+                total += (sp[j - 1] + sp[j] + sp[j + 1]) / 3.0
+                background = L[q, 0] + total
+            f = L[q, j] - background  # (h) F = SPL - SPL'', kept from 1.5 dB
+            if f < f_min:
+                continue
+            if mid[j]:  # (i) Table A36-2
+                v = 2.0 * f / 3.0 - 1.0 if f < 3.0 else (f / 3.0 if f < 20.0 else c_max)
+            else:
+                v = f / 3.0 - 0.5 if f < 3.0 else (f / 6.0 if f < 20.0 else 0.5 * c_max)
+            if v > c:  # (j) the largest C
+                c = v
+        out[q] = c
+
+
+def tone_correction(levels, mid, slope_limit: float, f_min: float, c_max: float) -> np.ndarray:
+    """Tone-correction factors C [dB] of the 1/3-octave band levels ``levels`` (n, 22) [dB] of bands 3..24 of
+    14 CFR Part 36 A36.4.2.1 (80 Hz - 10 kHz); ``mid`` (22,) marks the bands of 500 Hz - 5 kHz (Table A36-2),
+    ``slope_limit`` the 5 dB of step (b), ``f_min`` the 1.5 dB of step (h), ``c_max`` the 6 2/3 dB of Table
+    A36-2."""
+    L = np.ascontiguousarray(levels, dtype=float)
+    out = np.empty(L.shape[0])
+    _tone_correction(L, np.ascontiguousarray(mid, dtype=np.bool_), float(slope_limit), float(f_min), float(c_max), out)
+    return out

@@ -5,12 +5,15 @@ reception-time pairs, each pair between two states in time (the same state insid
 Per pair and band it does what the numpy reference path of that module does with whole arrays (kept as the
 reference the tests compare to): the sphere's log band mean squares bilinear in polar angle and azimuth at the
 band and at its neighbour on the side of the Doppler shift, linear in log f between them (the shift is below one
-band), linear in time between the pair's two states, plus the spreading and absorption exponent, exponentiated and
-added to the result; nothing of size pairs x bands is built but the result. The tones (:func:`sphere_tones`): per
+band), linear in time between the pair's two states, plus the spreading and absorption exponent, exponentiated
+(:func:`rotornoise.acoustics.bpm.kernels.exp_batch`, the pair's bands in one vectorised pass) and added to the
+result; nothing of size pairs x bands is built but the result. The tones (:func:`sphere_tones`): per
 pair and harmonic the sphere's complex amplitude bilinear in polar angle and azimuth, the received frequency, the
 tabulated absorption read linearly in log f (as ``numpy.interp``), spreading and the harmonic's phase (by
 recurrence in the harmonic number), the two states' amplitudes combined geometrically (magnitude linear in dB,
-phase along the shorter arc). Plain IEEE arithmetic (no ``fastmath``).
+phase along the shorter arc). The tones into bands (:func:`tone_band_sum`): per pair each harmonic's mean square
+times the analyser's band shares of its frequency (:class:`rotornoise.vehicle.propagation.ToneBands`), added in
+harmonic order as the numpy path adds them. Plain IEEE arithmetic (no ``fastmath``).
 """
 
 from __future__ import annotations
@@ -18,13 +21,18 @@ from __future__ import annotations
 import cmath
 import math
 
+import numpy as np
 from numba import njit
 
-__all__ = ["sphere_broadband", "sphere_tones"]
+from rotornoise.acoustics.bpm.kernels import exp_batch
+
+__all__ = ["sphere_broadband", "sphere_tones", "tone_band_sum"]
+
+_NEG_LN10_20 = -math.log(10.0) / 20.0  # 10^(x / 20) = e^(x ln(10) / 20): exp is twice as fast as pow
 
 
 @njit(cache=True, error_model="numpy")
-def sphere_broadband(log_bb, n_a, row0, row1, j0, j1, wp, wa, wt, shift, log_gain, alpha_r, weight, out):
+def sphere_broadband(log_bb, n_a, row0, row1, j0, j1, wp, wa, wt, shift, log_gain, alpha_ln, R, log_q2, weight, out):
     """Add the received broadband mean squares of every pair to ``out`` (P, n_b) [Pa^2].
 
     Parameters
@@ -45,15 +53,23 @@ def sphere_broadband(log_bb, n_a, row0, row1, j0, j1, wp, wa, wt, shift, log_gai
     shift : ndarray, shape (P,)
         Doppler shift in bands, ``ln(1 - M.n) / ln(band ratio)`` (|shift| < 1).
     log_gain : ndarray, shape (P,)
-        ``2 ln(R_s / R)``, plus ln of the ground's energy reflection coefficient where it applies.
-    alpha_r : ndarray, shape (P, n_b)
-        Absorption exponent ``ln(10) / 10 alpha(f_b) R``.
+        ``2 ln(R_s / R)``.
+    alpha_ln : ndarray, shape (n_b,)
+        ``ln(10) / 10 alpha(f_b)``, the ISO 9613-1 absorption of each band in ln of the mean square [1/m].
+    R : ndarray, shape (P,)
+        Path length [m].
+    log_q2 : ndarray, shape (P, n_b) or (0, n_b)
+        ln of the ground's energy reflection coefficient per pair and band; empty: none (free field or hard
+        ground).
     weight : ndarray, shape (P,)
         1 where the emission lies inside the flight, else 0.
     out : ndarray, shape (P, n_b)
         Accumulated [Pa^2].
     """
     n_pairs, n_b = out.shape
+    arg = np.empty(n_b)
+    bits = np.empty(n_b)
+    energy = np.empty(n_b)
     for p in range(n_pairs):
         if weight[p] == 0.0:
             continue
@@ -74,6 +90,7 @@ def sphere_broadband(log_bb, n_a, row0, row1, j0, j1, wp, wa, wt, shift, log_gai
         b01 = row1[p] + j1[p]
         b10 = b00 + n_a
         b11 = b01 + n_a
+        ground = log_q2.shape[0] > 0
         for b in range(n_b):
             c = b + 1
             n = c + step
@@ -84,7 +101,11 @@ def sphere_broadband(log_bb, n_a, row0, row1, j0, j1, wp, wa, wt, shift, log_gai
                 other1 = w00 * log_bb[b00, n] + w01 * log_bb[b01, n] + w10 * log_bb[b10, n] + w11 * log_bb[b11, n]
                 mid += t * (mid1 - mid)
                 other += t * (other1 - other)
-            out[p, b] += weight[p] * math.exp(mid + frac * (other - mid) + g - alpha_r[p, b])
+            loss = alpha_ln[b] * R[p] - (log_q2[p, b] if ground else 0.0)
+            arg[b] = mid + frac * (other - mid) + g - loss
+        exp_batch(arg, bits, energy)  # the pair's bands in one vectorised pass, within 1 ulp of exp
+        for b in range(n_b):
+            out[p, b] += weight[p] * energy[b]
 
 
 @njit(cache=True, error_model="numpy")
@@ -167,4 +188,35 @@ def sphere_tones(harmonics, n_a, row0, row1, j0, j1, wp, wa, wt, f_r, turns0, tu
                 a = alpha[n_f - 1]
             else:
                 a = alpha[k] + (alpha[k + 1] - alpha[k]) / (log_f[k + 1] - log_f[k]) * (lf - log_f[k])
-            amplitude[p, m] = x * (gain[p] * 10.0 ** (-a * R[p] / 20.0))
+            amplitude[p, m] = x * (gain[p] * math.exp(a * R[p] * _NEG_LN10_20))  # 10^(-a R / 20)
+
+
+@njit(cache=True, error_model="numpy")
+def tone_band_sum(shares, step, frequency, msp, out):
+    """Add every pair's tones to its bands: ``out[p, :] += msp[p, h] shares[r, :]`` for the harmonics ``h`` in
+    order, ``r = rint(frequency[p, h] / step)`` the nearest row of the analyser table (a tone outside the table adds
+    nothing), as :meth:`rotornoise.vehicle.propagation.ToneBands.at` reads it; no (P, n_b) temporary per harmonic.
+
+    Parameters
+    ----------
+    shares : ndarray, shape (n_rows, n_b)
+        Band shares of a stationary tone at ``r step`` Hz [-].
+    step : float
+        Row spacing of the table [Hz].
+    frequency : ndarray, shape (P, n_h)
+        Received tone frequencies [Hz].
+    msp : ndarray, shape (P, n_h)
+        Their mean squares [Pa^2].
+    out : ndarray, shape (P, n_b)
+        Accumulated [Pa^2].
+    """
+    n_pairs, n_h = msp.shape
+    n_rows, n_b = shares.shape
+    for p in range(n_pairs):
+        for h in range(n_h):
+            r = int(round(frequency[p, h] / step))  # round half to even, as numpy.rint
+            if r < 0 or r >= n_rows:
+                continue
+            m = msp[p, h]
+            for b in range(n_b):
+                out[p, b] += shares[r, b] * m

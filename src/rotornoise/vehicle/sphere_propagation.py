@@ -349,8 +349,9 @@ def receive(spheres: SourceSpheres, path, positions, times, atmosphere: Atmosphe
     absorption : bool
         ISO 9613-1 absorption.
     backend : {"numba", "numpy"}
-        The broadband sum and the tones by the compiled kernels (:func:`rotornoise.vehicle.kernels.sphere_broadband`,
-        :func:`~rotornoise.vehicle.kernels.sphere_tones`) or the numpy reference path.
+        The broadband sum, the tones and their band shares by the compiled kernels
+        (:func:`rotornoise.vehicle.kernels.sphere_broadband`, :func:`~rotornoise.vehicle.kernels.sphere_tones`,
+        :func:`~rotornoise.vehicle.kernels.tone_band_sum`) or the numpy reference path.
     analyser : ToneBands or None
         Each received tone's mean square goes into the bands as the direct chain's windowed FFT puts a stationary
         tone of its frequency (:func:`rotornoise.vehicle.propagation.tone_bands`); None: into the one band that
@@ -433,16 +434,20 @@ def receive(spheres: SourceSpheres, path, positions, times, atmosphere: Atmosphe
             if k == 0:
                 f_direct = f
         if spheres.broadband is not None:
-            alpha_r = (np.log(10.0) / 10.0) * alpha_b[None, :] * R[:, None]
+            alpha_ln = (np.log(10.0) / 10.0) * alpha_b  # per metre, in ln of the mean square
+            log_q2 = np.zeros((0, n_b))  # no ground loss (free field, or hard ground)
             if impedance is not None:
                 q2 = np.abs(reflection_coefficient(impedance(bands.center)[None, :], grazing[:, None])) ** 2
-                alpha_r -= np.log(np.maximum(q2, 1e-300))
+                log_q2 = np.log(np.maximum(q2, 1e-300))
             if backend == "numba":
                 from rotornoise.vehicle.kernels import sphere_broadband
 
                 sphere_broadband(log_bb_flat, n_a, row0, row1, j0, j1, wp, wa, w, np.log1p(-m_n) / band_step,
-                                 2.0 * np.log(spread), alpha_r, inside.astype(float), broadband)
+                                 2.0 * np.log(spread), alpha_ln, R, log_q2, inside.astype(float), broadband)
             else:
+                alpha_r = alpha_ln[None, :] * R[:, None]
+                if log_q2.size:
+                    alpha_r -= log_q2
                 log_dir = _interp(log_bb, s0, stencil)
                 log_dir += w[:, None] * (_interp(log_bb, s1, stencil) - log_dir)
                 log_msp = _shift(log_dir, band_step, m_n)
@@ -458,6 +463,11 @@ def receive(spheres: SourceSpheres, path, positions, times, atmosphere: Atmosphe
             ok = (f_direct >= bands.lower[0]) & (band < n_b)
             rows = np.broadcast_to(np.arange(P)[:, None], band.shape)
             np.add.at(tonal_band, (rows[ok], band[ok]), msp_h[ok])
+        elif backend == "numba":
+            from rotornoise.vehicle.kernels import tone_band_sum
+
+            tone_band_sum(analyser.shares, float(analyser.step), np.ascontiguousarray(f_direct),
+                          np.ascontiguousarray(msp_h), tonal_band)
         else:
             for h in range(msp_h.shape[1]):  # one (P, n_b) temporary at a time
                 shares = analyser.at(f_direct[:, h])

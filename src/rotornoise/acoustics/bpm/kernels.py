@@ -13,6 +13,16 @@ functions (``tblte_log``, ``lblvs_log``, ``bluntness_log``, which tests/test_bpm
 the two agree to round-off. Each segment's terms are read once (one row per term, one column per segment) and its bands
 evaluated in the inner loop.
 
+The energies ``10^(L / 10)`` of :func:`segment_sums` go through :func:`exp_batch`, an exponential of a segment's
+levels in one branch-free loop that the compiler turns into vector instructions (Cody and Waite's reduction
+``x = k ln 2 + r``, ``|r| <= ln(2) / 2``, with ``ln 2`` split in two parts so that ``k ln 2`` is exact, and the Taylor
+polynomial of ``e^r`` to degree 13, whose remainder ``|r|^14 / 14!`` is below 2e-18; ``2^k`` built in the exponent
+bits: W. J. Cody and W. Waite (1980), *Software Manual for the Elementary Functions*, ch. 6). Within 1 ulp of the C
+library's ``exp`` (``tests/test_bpm_kernels.py``, 3 million arguments) and three times faster here (1.3 against
+3.7 ns): five exponentials per element x blade position x observer x band were three quarters of a source noise
+sphere's time. Arguments below -708 (levels below -3 075 dB, and the ``-inf`` of mechanisms that do not apply)
+give 0.
+
 Compiled lazily on first call and cached on disk (``cache=True``); plain IEEE arithmetic (no ``fastmath``).
 """
 
@@ -23,7 +33,49 @@ import math
 import numpy as np
 from numba import njit
 
-__all__ = ["segment_levels", "segment_sums", "revolution_sum"]
+__all__ = ["segment_levels", "segment_sums", "revolution_sum", "exp_batch"]
+
+
+_LOG2E = 1.4426950408889634  # 1 / ln 2
+_LN2_HI = 6.93147180369123816490e-01  # ln 2, upper part: k _LN2_HI is exact for |k| < 2^11
+_LN2_LO = 1.90821492927058770002e-10  # ln 2 - _LN2_HI
+_SHIFTER = 6755399441055744.0  # 1.5 2^52: x + _SHIFTER rounds x to an integer held in the low mantissa bits
+_SHIFTER_BITS = 4843621399236968448  # the bits of _SHIFTER
+_EXP_LOW = -708.0  # below: 0 (e^-708 = 3.3e-308, the smallest normal double is 2.2e-308)
+
+
+@njit(cache=True, nogil=True)
+def exp_batch(x, bits, out):
+    """``out[i] = exp(x[i])`` for the finite or ``-inf`` arguments ``x`` (n,), within 1 ulp (module docstring);
+    ``bits`` (n,) float scratch. Arguments below -708 give 0, above 709 are clamped there."""
+    n = x.shape[0]
+    for i in range(n):
+        v = min(max(x[i], _EXP_LOW), 709.0)
+        t = v * _LOG2E + _SHIFTER
+        k = t - _SHIFTER  # round(v / ln 2)
+        r = (v - k * _LN2_HI) - k * _LN2_LO
+        p = 1.0 / 6227020800.0  # Taylor coefficients 1/13! ... 1/0!, Horner
+        p = p * r + 1.0 / 479001600.0
+        p = p * r + 1.0 / 39916800.0
+        p = p * r + 1.0 / 3628800.0
+        p = p * r + 1.0 / 362880.0
+        p = p * r + 1.0 / 40320.0
+        p = p * r + 1.0 / 5040.0
+        p = p * r + 1.0 / 720.0
+        p = p * r + 1.0 / 120.0
+        p = p * r + 1.0 / 24.0
+        p = p * r + 1.0 / 6.0
+        p = p * r + 0.5
+        p = p * r + 1.0
+        p = p * r + 1.0
+        bits[i] = t
+        out[i] = p if x[i] >= _EXP_LOW else 0.0
+    k_bits = bits.view(np.int64)
+    for i in range(n):
+        k_bits[i] = (k_bits[i] - _SHIFTER_BITS + 1023) << 52  # 2^k: the biased exponent k + 1023
+    scale = k_bits.view(np.float64)
+    for i in range(n):
+        out[i] *= scale[i]
 
 
 @njit(cache=True, nogil=True, inline="always")
@@ -130,22 +182,29 @@ def _segment_levels(log10_f, tb, a_fit, b_fit, lv, laminar, g1_breaks, bt, blunt
 def _segment_sums(log10_f, tb, a_fit, b_fit, lv, laminar, g1_breaks, bt, blunt, g5, cap, do_lblvs, do_blunt,
                   weight, n_o, n_n, out):
     # out[m, o, f] = sum_e sum_n weight[q] 10^(L_m[q, f] / 10) with q = (e n_o + o) n_n + n: the levels of
-    # :func:`_one_segment` summed as :func:`_revolution_sum` sums them (the same terms in the same order), without
-    # storing them; LBL-VS (m = 3) and bluntness (m = 4) only when computed.
+    # :func:`_one_segment` summed as :func:`_revolution_sum` sums them (the same terms in the same order, each
+    # energy by exp_batch, within 1 ulp), without storing them; LBL-VS (m = 3) and bluntness (m = 4) only when
+    # computed (0 otherwise).
     n_f = log10_f.shape[1]
     c = math.log(10.0) / 10.0
-    dst = np.empty((5, n_f))
+    n_m = 5 if do_blunt else (4 if do_lblvs else 3)  # the rows computed (a row not computed stays -inf: 0)
+    dst = np.full((5, n_f), -np.inf)
+    arg = np.empty(n_m * n_f)
+    bits = np.empty(n_m * n_f)
+    energy = np.empty(n_m * n_f)
     out[:, :, :] = 0.0
     for q in range(log10_f.shape[0]):
         _one_segment(q, log10_f, tb, a_fit, b_fit, lv, laminar, g1_breaks, bt, blunt, g5, cap, do_lblvs, do_blunt,
                      dst)
+        for m in range(n_m):
+            for f in range(n_f):
+                arg[m * n_f + f] = dst[m, f] * c
+        exp_batch(arg, bits, energy)
         o = (q // n_n) % n_o
         w = weight[q]
-        for m in range(5):
-            if (m == 3 and not do_lblvs) or (m == 4 and not do_blunt):
-                continue
+        for m in range(n_m):
             for f in range(n_f):
-                out[m, o, f] += w * math.exp(dst[m, f] * c)
+                out[m, o, f] += w * energy[m * n_f + f]
 
 
 @njit(cache=True, nogil=True)
@@ -266,7 +325,7 @@ def segment_levels(log10_f, tblte, lblvs=None, laminar=None, bluntness=None) -> 
 def segment_sums(log10_f, weight, tblte, lblvs=None, laminar=None, bluntness=None) -> dict:
     """``sum_e sum_n w_eon 10^(L_eonf / 10)``, shape (O, F), of each mechanism's levels (:func:`segment_levels`,
     shape (E, O, N, F)) with weights ``weight`` (E, O, N) [-], in one compiled pass that stores no level: the
-    levels' :func:`revolution_sum` (the same terms added in the same order, so the same numbers), without the
+    levels' :func:`revolution_sum` (the same terms added in the same order, each energy within 1 ulp: :func:`exp_batch`), without the
     (E, O, N, F) arrays of the five mechanisms (40 MB per block of a 72-microphone run, written and read again).
 
     Returns

@@ -8,7 +8,12 @@ half window, and the band histories become the map's window levels with the dire
 weighted by the sine window squared (the weights of a half window's samples and of the next sum to one, so the
 window energies add up to the record's exposure), then LAmax, SEL and EPNL by the levels stage
 (:func:`rotornoise.chain.levels.window_levels`, :func:`~rotornoise.chain.levels.observer_levels`). The observers go
-in chunks (at least :data:`CHUNKS_PER_WORKER` per worker) as Dask tasks.
+in chunks (at least :data:`CHUNKS_PER_WORKER` per worker) as Dask tasks. Where the flight and its spheres are mirror
+symmetric about a vertical plane (:func:`mirror_plane`: a flight in the plane with its body x-z plane in it, spheres
+symmetric to 1e-9; the footprint quadcopter on a straight track), only the observers on one side of it and on it
+are computed, and each observer whose image about the plane is an observer of the map takes its levels
+(:func:`mirror_representatives`; ``noise_map.nc`` attribute ``mirror_plane_y_m``, ``SphereSettings.mirror``
+False turns it off).
 
 From the same band histories, ISO 532-1 loudness of every sample's band spectrum, its maximum and N5, DIN 45692
 sharpness and Zwicker and Fastl's annoyance with R = F = 0, a lower bound (:func:`_psychoacoustic_variables`,
@@ -262,6 +267,51 @@ def npd_table(spheres: SourceSpheres, atmosphere: Atmosphere, settings: Acoustic
     return rows
 
 
+MIRROR_RTOL = 1e-9  # spheres symmetric about the body x-z plane to this share of their largest value
+MIRROR_ABS_M = 1e-6  # [m] a flight in the plane y = y0, and observers paired by their mirror image, to this
+
+
+def mirror_plane(flight, spheres: SourceSpheres) -> float | None:
+    """The plane ``y = y0`` [m] (earth frame) about which the map's source is mirror symmetric, or None: the
+    centre of mass stays in it (position y within :data:`MIRROR_ABS_M`, no sideways velocity), the body x-z plane
+    lies in it (roll and yaw, roll and yaw rates, the states' attitudes: none, to 1e-12), and every state's sphere is
+    symmetric about the body x-z plane (``X(theta, -phi) = X(theta, phi)`` for the tones, ``B`` for the broadband, to
+    :data:`MIRROR_RTOL` of the state's largest value: for a vehicle whose rotors mirror each other, cw opposite ccw,
+    as the footprint quadcopter's). Then an observer at ``(x, 2 y0 - y, z)`` hears what one at ``(x, y, z)`` hears,
+    to round-off."""
+    traj = flight.trajectory
+    y = np.asarray(traj.position, dtype=float)[:, 1]
+    flat = (np.ptp(y) <= MIRROR_ABS_M and np.all(np.abs(np.asarray(traj.velocity_earth)[:, 1]) <= 1e-12)
+            and np.all(np.abs(np.asarray(traj.euler)[:, [0, 2]]) <= 1e-12)
+            and np.all(np.abs(np.asarray(traj.rates)[:, [0, 2]]) <= 1e-12)
+            and np.all(np.abs(spheres.attitude[:, [0, 1, 1, 2], [1, 0, 2, 1]]) <= 1e-12))
+    if not flat:
+        return None
+    mirror = (-np.arange(spheres.azimuth.size)) % spheres.azimuth.size  # the azimuth index of -phi
+    for values in (spheres.tonal, spheres.broadband):
+        if values is None:
+            continue
+        scale = np.max(np.abs(values), axis=(1, 2, 3), keepdims=True)
+        if np.any(np.abs(values - values[:, :, mirror]) > MIRROR_RTOL * np.maximum(scale, 1e-300)):
+            return None
+    return float(np.mean(y))
+
+
+def mirror_representatives(positions, y0: float) -> np.ndarray:
+    """For each observer, the observer whose levels it takes: its mirror image about ``y = y0`` [m] when that is
+    an observer of the map (to :data:`MIRROR_ABS_M`) on the side ``y > y0``, else itself (the side ``y >= y0``,
+    observers without an image)."""
+    pos = np.asarray(positions, dtype=float)
+    key = {tuple(np.round(q / MIRROR_ABS_M).astype(np.int64)): k for k, q in enumerate(pos)}
+    rep = np.arange(pos.shape[0])
+    for k, q in enumerate(pos):
+        if q[1] < y0 - MIRROR_ABS_M:
+            image = key.get(tuple(np.round(np.array([q[0], 2.0 * y0 - q[1], q[2]]) / MIRROR_ABS_M).astype(np.int64)))
+            if image is not None:
+                rep[k] = image
+    return rep
+
+
 def _chunks(n: int, n_workers: int, n_times: int, per: int | None = None) -> list[np.ndarray]:
     """Observer chunks: ``per`` observers, or at least CHUNKS_PER_WORKER per worker and at most MAX_PAIRS
     observer-times each."""
@@ -329,7 +379,14 @@ def sphere_map(case, flight, out: str | Path, settings: MapSettings | None = Non
         stats["spheres_s"] = time.perf_counter() - t0
         t0 = time.perf_counter()
         n_times = int(math.ceil(layout.n_samples / layout.hop)) * SUBSAMPLES
-        groups = _chunks(n, n_workers, n_times, settings.chunk_observers)
+        y0 = mirror_plane(flight, src) if spheres.mirror else None
+        rep = np.arange(n) if y0 is None else mirror_representatives(positions, y0)
+        computed = np.unique(rep)
+        stats["mirrored_observers"] = int(n - computed.size)
+        if y0 is not None:
+            log.info("%s: the flight and its spheres are mirror symmetric about y = %.6g m: %d of %d observers take "
+                     "the levels of their mirror image", case.name, y0, n - computed.size, n)
+        groups = [computed[g] for g in _chunks(computed.size, n_workers, n_times, settings.chunk_observers)]
         acoustic = replace(acoustics, t_start=layout.t_start, t_end=layout.t_end)
 
         def args(g):
@@ -361,9 +418,11 @@ def sphere_map(case, flight, out: str | Path, settings: MapSettings | None = Non
         stats["propagation_s"] = time.perf_counter() - t0
     stats["chunks"] = [r[1] for r in results]
     levels = xr.concat([r[0] for r in results], dim="observer").sortby("observer")
+    if computed.size < n:  # the mirrored observers take their images' levels
+        levels = levels.sel(observer=rep).assign_coords(observer=np.arange(n))
     sigma = acoustics.ground_flow_resistivity
     fingerprint = case_fingerprint(case, {"method": "spheres", "radius": spheres.radius, "step": spheres.step,
-                                          "azimuth_step": spheres.azimuth_step,
+                                          "azimuth_step": spheres.azimuth_step, "mirror": spheres.mirror,
                                           "state_tolerance_db": spheres.state_tolerance_db,
                                           "refine_tolerance_db": spheres.refine_tolerance_db,
                                           "window_db": settings.window_db, "observers": n, "ground": sigma})
@@ -375,6 +434,8 @@ def sphere_map(case, flight, out: str | Path, settings: MapSettings | None = Non
              "window_db": -1.0 if settings.window_db is None else float(settings.window_db),
              "ground": ("none" if not acoustics.ground_reflection else "hard" if sigma is None else
                         f"Delany-Bazley, flow resistivity {sigma:g} Pa s/m^2")}
+    if computed.size < n:
+        attrs["mirror_plane_y_m"] = y0  # the observers beyond it took their images' levels (mirror_plane)
     return write_noise_map(out, variables, np.ones(n, dtype=np.int8), positions, levels["window"], attrs,
                            "rotornoise: noise map (source spheres)", stats, t_total)
 

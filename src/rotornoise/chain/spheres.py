@@ -93,6 +93,9 @@ class SphereSettings:
     min_step : float
         Smallest polar spacing of the refinement [rad] (default 1.25 deg, the rows the BPM cusp at the rotor
         plane needs).
+    mirror : bool
+        Let a map whose flight and spheres are mirror symmetric about a vertical plane compute one side of it
+        (:func:`rotornoise.chain.sphere_maps.mirror_plane`; the same levels to round-off).
 
     The ground is the propagation's, not the sphere's: ``[acoustics] ground``
     (:attr:`rotornoise.acoustics.settings.AcousticSettings.ground_flow_resistivity`).
@@ -106,6 +109,7 @@ class SphereSettings:
     max_states: int = 48
     refine_tolerance_db: float = 0.5
     min_step: float | None = None
+    mirror: bool = True
 
     def __post_init__(self):
         if not self.radius > 0:

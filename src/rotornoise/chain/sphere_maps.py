@@ -302,13 +302,15 @@ def mirror_representatives(positions, y0: float) -> np.ndarray:
     an observer of the map (to :data:`MIRROR_ABS_M`) on the side ``y > y0``, else itself (the side ``y >= y0``,
     observers without an image)."""
     pos = np.asarray(positions, dtype=float)
-    key = {tuple(np.round(q / MIRROR_ABS_M).astype(np.int64)): k for k, q in enumerate(pos)}
+    image = pos * np.array([1.0, -1.0, 1.0]) + np.array([0.0, 2.0 * y0, 0.0])
+    keys = np.round(np.vstack([pos, image]) / MIRROR_ABS_M).astype(np.int64)  # both on one 1e-6 m lattice
+    ids = np.unique(keys, axis=0, return_inverse=True)[1].ravel()
+    owner = np.full(ids.max() + 1, -1)
+    owner[ids[:pos.shape[0]]] = np.arange(pos.shape[0])  # the observer at each lattice point
+    found = owner[ids[pos.shape[0]:]]  # the observer at each observer's image, -1 where there is none
     rep = np.arange(pos.shape[0])
-    for k, q in enumerate(pos):
-        if q[1] < y0 - MIRROR_ABS_M:
-            image = key.get(tuple(np.round(np.array([q[0], 2.0 * y0 - q[1], q[2]]) / MIRROR_ABS_M).astype(np.int64)))
-            if image is not None:
-                rep[k] = image
+    take = (pos[:, 1] < y0 - MIRROR_ABS_M) & (found >= 0)
+    rep[take] = found[take]
     return rep
 
 

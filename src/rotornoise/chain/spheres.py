@@ -267,12 +267,11 @@ def sphere_block(flight, span, polar_rows, azimuth, atmosphere: Atmosphere, sett
     n_body = sphere_directions(polar_rows, np.asarray(azimuth, dtype=float))
     shape = n_body.shape[:2]
     # a pole row (polar angle 0 or pi) is one direction at every azimuth: computed once, at the first azimuth
-    pole = np.repeat(np.abs(np.sin(polar_rows)) < 1e-12, shape[1])
-    first = np.tile(np.arange(shape[1]) == 0, shape[0])
-    kept = np.nonzero(~pole | first)[0]
-    slot = np.full(pole.size, -1)
-    slot[kept] = np.arange(kept.size)
-    slot[pole] = slot[(np.arange(pole.size) // shape[1] * shape[1])[pole]]
+    pole = np.abs(np.sin(polar_rows)) < 1e-12
+    direction = np.arange(shape[0] * shape[1]).reshape(shape)
+    direction[pole] = direction[pole, :1]
+    kept, slot = np.unique(direction, return_inverse=True)  # the directions computed; each point's among them
+    slot = slot.ravel()
     n_earth = n_body.reshape(-1, 3)[kept] @ attitude.T
     x_c = FlightPath.of(flight).at(np.array([tau_s]))[0]
     out: dict = {}
